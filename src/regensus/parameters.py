@@ -1,0 +1,520 @@
+"""Vehicle and harvester parameters: presets, TOML files, overrides and derived values.
+
+The baseline vehicle is the paper's Table 1 and the arm-teeth regenerative shock absorber
+(RSA) its Table 2, with the readings of the model notes for the damaged values:
+
+* the flywheel inertia ``J_FW`` is missing from Table 2; 6.8e-3 kg m^2 puts the quarter
+  model's main power peak at the paper's 8.6 Hz (:mod:`regensus.calibration` recovers it);
+* the sun-gear inertia printed "2.4E-7E-6" is read as 2.4e-7 kg m^2;
+* the loss damping ``c_L`` is Table 2's 100 N s/m; Eq. (3)'s value (about 16.2 N s/m) is
+  offered by setting ``loss_damping_n_s_per_m = "eq3"``.
+
+Derived values (equivalent mass, Eq. (3)'s c_L, the electromechanical constant kappa) are
+always computed from the primary values, never typed in.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from .errors import DataFileError, ParameterError
+
+__all__ = [
+    "VehicleParameters",
+    "HarvesterParameters",
+    "DerivedHarvester",
+    "ParameterSet",
+    "EQ3_LOSS_DAMPING",
+    "COG_POSITIONS",
+    "load_parameters",
+    "parse_assignment",
+]
+
+#: Value of ``loss_damping_n_s_per_m`` that selects Eq. (3)'s loss damping.
+EQ3_LOSS_DAMPING = "eq3"
+
+
+def _positive(name: str, value: float) -> None:
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(f"{name} = {value!r}: must be a finite number > 0")
+
+
+def _non_negative(name: str, value: float) -> None:
+    if not math.isfinite(value) or value < 0.0:
+        raise ParameterError(f"{name} = {value!r}: must be a finite number >= 0")
+
+
+def _fraction(name: str, value: float) -> None:
+    if not math.isfinite(value) or not 0.0 < value <= 1.0:
+        raise ParameterError(f"{name} = {value!r}: an efficiency must lie in (0, 1]")
+
+
+def _as_float(name: str, value: Any) -> float:
+    if isinstance(value, bool):
+        raise ParameterError(f"{name} = {value!r}: must be a number")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} = {value!r}: must be a number") from None
+
+
+def _unknown_key(section: str, key: str, known: list[str]) -> ParameterError:
+    close = difflib.get_close_matches(key, known, n=1, cutoff=0.5)
+    hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys: {', '.join(known)}"
+    return ParameterError(f"unknown parameter {section}.{key}{hint}")
+
+
+class _ParameterMixin:
+    """Shared constructors and setters of the two parameter dataclasses."""
+
+    SECTION: str = ""
+    # Keys whose value may be ``None`` (meaning "use the default rule").
+    _OPTIONAL: frozenset[str] = frozenset()
+    # Keys that also accept a keyword string.
+    _KEYWORDS: Mapping[str, tuple[str, ...]] = {}
+
+    @classmethod
+    def keys(cls) -> list[str]:
+        """Names of the parameters of this section, in declaration order."""
+        return [f.name for f in dataclasses.fields(cls)]  # type: ignore[arg-type]
+
+    @classmethod
+    def _coerce(cls, key: str, value: Any) -> Any:
+        name = f"{cls.SECTION}.{key}"
+        if value is None and key in cls._OPTIONAL:
+            return None
+        if isinstance(value, str) and key in cls._KEYWORDS:
+            word = value.strip().lower()
+            if word in cls._KEYWORDS[key]:
+                return word
+            try:
+                return float(word)
+            except ValueError:
+                allowed = " or ".join(repr(w) for w in cls._KEYWORDS[key])
+                raise ParameterError(f"{name} = {value!r}: must be a number or {allowed}") from None
+        return _as_float(name, value)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any], base=None):
+        """Build from a mapping of parameter names to values.
+
+        Parameters
+        ----------
+        values : mapping
+            Parameter names (as in the TOML schema) to values. Missing names keep the value
+            of `base`.
+        base : instance, optional
+            Parameters to start from; default the built-in preset.
+
+        Raises
+        ------
+        ParameterError
+            On an unknown name (the nearest valid name is suggested) or an invalid value.
+        """
+        start = base if base is not None else cls.preset()  # type: ignore[attr-defined]
+        known = cls.keys()
+        changes = {}
+        for key, value in values.items():
+            if key not in known:
+                raise _unknown_key(cls.SECTION, key, known)
+            changes[key] = cls._coerce(key, value)
+        return dataclasses.replace(start, **changes)
+
+    def with_values(self, **changes: Any):
+        """Return a copy with some parameters changed (validated, unknown names rejected)."""
+        return type(self).from_dict(changes, base=self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Parameters as a plain dictionary (TOML schema names)."""
+        return dataclasses.asdict(self)  # type: ignore[call-overload]
+
+
+@dataclass(frozen=True)
+class VehicleParameters(_ParameterMixin):
+    """Parameters of the whole vehicle (the paper's Table 1); every corner is identical.
+
+    The quarter model carries a quarter of the body mass, the half model half the body mass
+    and half the pitch inertia (see :mod:`regensus.models`).
+
+    Parameters
+    ----------
+    body_mass_kg : float
+        Sprung mass of the whole vehicle, default 1200 kg.
+    wheel_mass_kg : float
+        Unsprung mass of one wheel assembly, default 40 kg.
+    tyre_stiffness_n_per_m, tyre_damping_n_s_per_m : float
+        Tyre stiffness (130 000 N/m) and damping (264.7 N s/m) of one corner.
+    suspension_stiffness_n_per_m, shock_damping_n_s_per_m : float
+        Suspension spring (26 000 N/m) and viscous shock damping (520 N s/m) of one corner.
+    wheelbase_m, track_width_m : float
+        Axle distance (3.2 m) and track width (1.4 m).
+    pitch_inertia_kg_m2, roll_inertia_kg_m2 : float
+        Body inertias about the centre of gravity (3000 and 574 kg m^2).
+    cog_to_front_axle_m : float or None
+        Longitudinal distance from the centre of gravity (COG) to the front axle; ``None``
+        (default) means half the wheelbase.
+    cog_to_left_track_m : float or None
+        Lateral distance from the COG to the left wheels; ``None`` means half the track.
+    """
+
+    SECTION = "vehicle"
+    _OPTIONAL = frozenset({"cog_to_front_axle_m", "cog_to_left_track_m"})
+
+    body_mass_kg: float = 1200.0
+    wheel_mass_kg: float = 40.0
+    tyre_stiffness_n_per_m: float = 130_000.0
+    tyre_damping_n_s_per_m: float = 264.7
+    suspension_stiffness_n_per_m: float = 26_000.0
+    shock_damping_n_s_per_m: float = 520.0
+    wheelbase_m: float = 3.2
+    track_width_m: float = 1.4
+    pitch_inertia_kg_m2: float = 3000.0
+    roll_inertia_kg_m2: float = 574.0
+    cog_to_front_axle_m: float | None = None
+    cog_to_left_track_m: float | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("body_mass_kg", "wheel_mass_kg", "tyre_stiffness_n_per_m",
+                    "suspension_stiffness_n_per_m", "wheelbase_m", "track_width_m",
+                    "pitch_inertia_kg_m2", "roll_inertia_kg_m2"):
+            _positive(f"vehicle.{key}", getattr(self, key))
+        for key in ("tyre_damping_n_s_per_m", "shock_damping_n_s_per_m"):
+            _non_negative(f"vehicle.{key}", getattr(self, key))
+        if self.cog_to_front_axle_m is not None:
+            value = self.cog_to_front_axle_m
+            if not math.isfinite(value) or not 0.0 < value < self.wheelbase_m:
+                raise ParameterError(
+                    f"vehicle.cog_to_front_axle_m = {value!r}: the centre of gravity must lie "
+                    f"strictly between the axles, in (0, {self.wheelbase_m!r}) m")
+        if self.cog_to_left_track_m is not None:
+            value = self.cog_to_left_track_m
+            if not math.isfinite(value) or not 0.0 < value < self.track_width_m:
+                raise ParameterError(
+                    f"vehicle.cog_to_left_track_m = {value!r}: the centre of gravity must lie "
+                    f"strictly between the tracks, in (0, {self.track_width_m!r}) m")
+
+    @classmethod
+    def preset(cls, name: str = "baseline") -> "VehicleParameters":
+        """The paper's baseline vehicle (Table 1); the only preset is ``"baseline"``."""
+        if name != "baseline":
+            raise ParameterError(f"vehicle preset {name!r}: unknown; the only preset is 'baseline'")
+        return cls()
+
+    @property
+    def front_distance_m(self) -> float:
+        """COG to front axle, l_f [m]."""
+        return self.wheelbase_m / 2 if self.cog_to_front_axle_m is None else self.cog_to_front_axle_m
+
+    @property
+    def rear_distance_m(self) -> float:
+        """COG to rear axle, l_b [m]."""
+        return self.wheelbase_m - self.front_distance_m
+
+    @property
+    def left_distance_m(self) -> float:
+        """COG to the left wheels, l_l [m]."""
+        return self.track_width_m / 2 if self.cog_to_left_track_m is None else self.cog_to_left_track_m
+
+    @property
+    def right_distance_m(self) -> float:
+        """COG to the right wheels, l_r [m]."""
+        return self.track_width_m - self.left_distance_m
+
+    def with_cog(self, position: str) -> "VehicleParameters":
+        """Copy with the COG at one of the paper's positions ``centre``, ``a``, ``b``, ``c``.
+
+        Following the model notes, "shifted by 50 %" means half the distance from the
+        geometric centre to the right track (a), to the front axle (b), or both (c); the
+        inertias about the COG are unchanged.
+        """
+        key = position.strip().lower()
+        if key not in COG_POSITIONS:
+            raise ParameterError(
+                f"cog = {position!r}: unknown position; choose one of {', '.join(COG_POSITIONS)}")
+        front_fraction, left_fraction = COG_POSITIONS[key]
+        return dataclasses.replace(
+            self,
+            cog_to_front_axle_m=front_fraction * self.wheelbase_m,
+            cog_to_left_track_m=left_fraction * self.track_width_m,
+        )
+
+
+#: COG positions of Fig. 11 as fractions (of wheelbase from the front axle, of track
+#: width from the left wheels).
+COG_POSITIONS: dict[str, tuple[float, float]] = {
+    "centre": (0.5, 0.5),
+    "a": (0.5, 0.75),   # right by half of centre-to-right-track: l_r = 0.35, l_l = 1.05
+    "b": (0.25, 0.5),   # front by half of centre-to-front-axle: l_f = 0.8, l_b = 2.4
+    "c": (0.25, 0.75),  # both
+}
+
+
+@dataclass(frozen=True)
+class DerivedHarvester:
+    """Values derived from :class:`HarvesterParameters` (never typed in).
+
+    Attributes
+    ----------
+    equivalent_mass_kg : float
+        Eq. (3)'s m_s, the inerter acting on the stroke [kg].
+    eq3_loss_damping_n_s_per_m : float
+        Eq. (3)'s c_L evaluated on the other parameters [N s/m].
+    loss_damping_n_s_per_m : float
+        The loss damping the models use (the parameter, or Eq. (3)'s value) [N s/m].
+    kappa_v_s_per_m : float
+        Electromechanical constant kappa = k_e i / r: EMF per stroke rate [V s/m], and the
+        force per current on the stroke [N/A].
+    total_resistance_ohm : float
+        R + R_e [ohm].
+    electrical_pole_1_per_s : float
+        (R + R_e) / L_e, the circuit's pole [1/s].
+    electrical_damping_n_s_per_m : float
+        kappa^2 / (R + R_e), the damping the circuit adds at low frequency [N s/m].
+    """
+
+    equivalent_mass_kg: float
+    eq3_loss_damping_n_s_per_m: float
+    loss_damping_n_s_per_m: float
+    kappa_v_s_per_m: float
+    total_resistance_ohm: float
+    electrical_pole_1_per_s: float
+    electrical_damping_n_s_per_m: float
+
+
+@dataclass(frozen=True)
+class HarvesterParameters(_ParameterMixin):
+    """Parameters of one arm-teeth regenerative shock absorber (the paper's Table 2).
+
+    Parameters
+    ----------
+    top_plate_mass_kg : float
+        m_tp, 3.72 kg.
+    planet_gear_mass_kg : float
+        m_P of one of the 4 planet gears, 0.049 kg.
+    coil_resistance_ohm, load_resistance_ohm : float
+        R and R_e, 10 ohm each.
+    coil_inductance_h : float
+        L_e, 9.4e-5 H.
+    gear_ratio : float
+        i, 22.6.
+    arm_inertia_kg_m2, carrier_inertia_kg_m2, planet_inertia_kg_m2 : float
+        J_am (1.92e-4), J_pcr (5.6e-7), J_P (5.6e-7) kg m^2.
+    generator_inertia_kg_m2, sun_inertia_kg_m2 : float
+        J_g (5.74e-6) and J_s (2.4e-7, the notes' reading of "2.4E-7E-6") kg m^2.
+    flywheel_inertia_kg_m2 : float
+        J_FW, missing from Table 2; 6.8e-3 kg m^2 (see :mod:`regensus.calibration`).
+    planet_radius_m, equivalent_radius_m, rotor_radius_m : float
+        r_P (9.25e-3 m), r (3.268e-2 m), r_g (0.01 m).
+    loss_damping_n_s_per_m : float or "eq3"
+        c_L, a damper in parallel with the shock: Table 2's 100 N s/m, or ``"eq3"`` for
+        Eq. (3)'s value.
+    efficiency_top_plate, efficiency_planetary, efficiency_generator : float
+        eta_tp (0.92), eta_pg (0.80), eta_g (0.65), used only by Eq. (3)'s c_L.
+    generator_constant_v_s_per_rad : float
+        k_e = Bl r_g, 0.018 V s/rad.
+    """
+
+    SECTION = "harvester"
+    _KEYWORDS = {"loss_damping_n_s_per_m": (EQ3_LOSS_DAMPING,)}
+
+    top_plate_mass_kg: float = 3.72
+    planet_gear_mass_kg: float = 0.049
+    coil_resistance_ohm: float = 10.0
+    load_resistance_ohm: float = 10.0
+    coil_inductance_h: float = 9.4e-5
+    gear_ratio: float = 22.6
+    arm_inertia_kg_m2: float = 1.92e-4
+    carrier_inertia_kg_m2: float = 5.6e-7
+    planet_inertia_kg_m2: float = 5.6e-7
+    generator_inertia_kg_m2: float = 5.74e-6
+    sun_inertia_kg_m2: float = 2.4e-7
+    flywheel_inertia_kg_m2: float = 6.8e-3
+    planet_radius_m: float = 9.25e-3
+    equivalent_radius_m: float = 3.268e-2
+    rotor_radius_m: float = 0.01
+    loss_damping_n_s_per_m: float | str = 100.0
+    efficiency_top_plate: float = 0.92
+    efficiency_planetary: float = 0.80
+    efficiency_generator: float = 0.65
+    generator_constant_v_s_per_rad: float = 0.018
+
+    def __post_init__(self) -> None:
+        for key in ("top_plate_mass_kg", "planet_gear_mass_kg", "coil_resistance_ohm",
+                    "load_resistance_ohm", "coil_inductance_h", "gear_ratio",
+                    "arm_inertia_kg_m2", "carrier_inertia_kg_m2", "planet_inertia_kg_m2",
+                    "generator_inertia_kg_m2", "sun_inertia_kg_m2", "flywheel_inertia_kg_m2",
+                    "planet_radius_m", "equivalent_radius_m", "rotor_radius_m",
+                    "generator_constant_v_s_per_rad"):
+            _positive(f"harvester.{key}", getattr(self, key))
+        for key in ("efficiency_top_plate", "efficiency_planetary", "efficiency_generator"):
+            _fraction(f"harvester.{key}", getattr(self, key))
+        if self.loss_damping_n_s_per_m != EQ3_LOSS_DAMPING:
+            _non_negative("harvester.loss_damping_n_s_per_m", self.loss_damping_n_s_per_m)
+
+    @classmethod
+    def preset(cls, name: str = "arm-teeth") -> "HarvesterParameters":
+        """The paper's arm-teeth RSA (Table 2); the only preset is ``"arm-teeth"``."""
+        if name != "arm-teeth":
+            raise ParameterError(f"harvester preset {name!r}: unknown; the only preset is 'arm-teeth'")
+        return cls()
+
+    def derived(self) -> DerivedHarvester:
+        """Derived values: Eq. (3)'s m_s and c_L, kappa, the circuit's pole."""
+        r2 = self.equivalent_radius_m ** 2
+        i = self.gear_ratio
+        carrier_side = (self.flywheel_inertia_kg_m2 + self.arm_inertia_kg_m2
+                        + self.carrier_inertia_kg_m2
+                        + 4.0 * (self.planet_inertia_kg_m2
+                                 + self.planet_gear_mass_kg * self.planet_radius_m ** 2))
+        generator_side = (self.generator_inertia_kg_m2 + self.sun_inertia_kg_m2) * i ** 2
+        equivalent_mass = self.top_plate_mass_kg + carrier_side / r2 + generator_side / r2
+        total_resistance = self.coil_resistance_ohm + self.load_resistance_ohm
+        efficiency = self.efficiency_top_plate * self.efficiency_planetary * self.efficiency_generator
+        eq3_loss = (self.generator_constant_v_s_per_rad ** 2 * i ** 2
+                    / (r2 * efficiency * total_resistance))
+        loss = eq3_loss if self.loss_damping_n_s_per_m == EQ3_LOSS_DAMPING else float(self.loss_damping_n_s_per_m)
+        kappa = self.generator_constant_v_s_per_rad * i / self.equivalent_radius_m
+        return DerivedHarvester(
+            equivalent_mass_kg=equivalent_mass,
+            eq3_loss_damping_n_s_per_m=eq3_loss,
+            loss_damping_n_s_per_m=loss,
+            kappa_v_s_per_m=kappa,
+            total_resistance_ohm=total_resistance,
+            electrical_pole_1_per_s=total_resistance / self.coil_inductance_h,
+            electrical_damping_n_s_per_m=kappa ** 2 / total_resistance,
+        )
+
+
+@dataclass(frozen=True)
+class ParameterSet:
+    """A vehicle and its harvester (one identical RSA at every corner)."""
+
+    vehicle: VehicleParameters = field(default_factory=VehicleParameters)
+    harvester: HarvesterParameters = field(default_factory=HarvesterParameters)
+
+    _SECTIONS = ("vehicle", "harvester")
+
+    @classmethod
+    def from_toml(cls, vehicle_file: str | Path | None = None,
+                  harvester_file: str | Path | None = None) -> "ParameterSet":
+        """Read parameters from TOML files.
+
+        Each file may hold a ``[vehicle]`` and/or a ``[harvester]`` section; a vehicle file
+        is expected to hold ``[vehicle]`` and a harvester file ``[harvester]``. Keys not
+        given keep the preset's values.
+
+        Raises
+        ------
+        DataFileError
+            If a file is missing or is not valid TOML, or has an unknown section.
+        ParameterError
+            On an unknown key (the nearest one is suggested) or an invalid value.
+        """
+        params = cls()
+        for path, expected in ((vehicle_file, "vehicle"), (harvester_file, "harvester")):
+            if path is None:
+                continue
+            data = _read_toml(Path(path))
+            if expected not in data:
+                raise DataFileError(f"{path}: no [{expected}] section (found: "
+                                    f"{', '.join(sorted(data)) or 'nothing'})")
+            params = params.updated(data, source=str(path))
+        return params
+
+    def updated(self, data: Mapping[str, Any], source: str = "parameters") -> "ParameterSet":
+        """Copy with values from a ``{"vehicle": {...}, "harvester": {...}}`` mapping."""
+        vehicle, harvester = self.vehicle, self.harvester
+        for section, values in data.items():
+            if section not in self._SECTIONS:
+                close = difflib.get_close_matches(section, self._SECTIONS, n=1)
+                hint = f"; did you mean [{close[0]}]?" if close else ""
+                raise DataFileError(f"{source}: unknown section [{section}]{hint} "
+                                    f"(valid: [vehicle], [harvester])")
+            if not isinstance(values, Mapping):
+                raise DataFileError(f"{source}: {section} must be a table of key = value pairs")
+            try:
+                if section == "vehicle":
+                    vehicle = VehicleParameters.from_dict(values, base=vehicle)
+                else:
+                    harvester = HarvesterParameters.from_dict(values, base=harvester)
+            except ParameterError as exc:
+                if source == "parameters":
+                    raise
+                raise ParameterError(f"{source}: {exc}") from None
+        return ParameterSet(vehicle, harvester)
+
+    def with_assignments(self, assignments: list[str] | tuple[str, ...]) -> "ParameterSet":
+        """Apply ``section.key=value`` strings (the CLI's ``--set``) in order."""
+        params = self
+        for text in assignments:
+            section, key, value = parse_assignment(text)
+            params = params.updated({section: {key: value}}, source=f"--set {text}")
+        return params
+
+    def get(self, dotted: str) -> Any:
+        """Value of ``section.key``."""
+        section, key = _split_dotted(dotted)
+        return getattr(getattr(self, section), key)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Resolved parameters and derived values as plain data."""
+        derived = dataclasses.asdict(self.harvester.derived())
+        vehicle = self.vehicle.to_dict()
+        vehicle["cog_to_front_axle_m"] = self.vehicle.front_distance_m
+        vehicle["cog_to_left_track_m"] = self.vehicle.left_distance_m
+        return {"vehicle": vehicle, "harvester": self.harvester.to_dict(), "derived": derived}
+
+
+def _split_dotted(dotted: str) -> tuple[str, str]:
+    section, _, key = dotted.partition(".")
+    if section not in ParameterSet._SECTIONS or not key:
+        raise ParameterError(f"parameter {dotted!r}: must be written section.key with section "
+                             f"'vehicle' or 'harvester' (e.g. harvester.flywheel_inertia_kg_m2)")
+    known = (VehicleParameters if section == "vehicle" else HarvesterParameters).keys()
+    if key not in known:
+        raise _unknown_key(section, key, known)
+    return section, key
+
+
+def parse_assignment(text: str) -> tuple[str, str, str]:
+    """Split ``section.key=value`` into its parts, checking the name.
+
+    Raises
+    ------
+    ParameterError
+        If there is no ``=``, the section is not ``vehicle``/``harvester`` or the key is
+        unknown.
+    """
+    name, sep, value = text.partition("=")
+    if not sep or not value.strip():
+        raise ParameterError(f"--set {text!r}: must be section.key=value, "
+                             f"e.g. harvester.load_resistance_ohm=20")
+    section, key = _split_dotted(name.strip())
+    return section, key, value.strip()
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    try:
+        with path.open("rb") as handle:
+            return tomllib.load(handle)
+    except FileNotFoundError:
+        raise DataFileError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise DataFileError(f"{path}: is a directory, expected a TOML file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise DataFileError(f"{path}: not valid TOML ({exc})") from None
+    except OSError as exc:
+        raise DataFileError(f"{path}: cannot be read ({exc.strerror})") from None
+
+
+def load_parameters(vehicle_file: str | Path | None = None,
+                    harvester_file: str | Path | None = None,
+                    assignments: list[str] | tuple[str, ...] = ()) -> ParameterSet:
+    """Presets, then the TOML files, then the ``section.key=value`` assignments."""
+    return ParameterSet.from_toml(vehicle_file, harvester_file).with_assignments(assignments)

@@ -1,0 +1,148 @@
+"""Figures with matplotlib (Agg backend): labelled axes with units, legends naming models."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+__all__ = [
+    "MODEL_LABELS",
+    "MODEL_STYLES",
+    "plot_transmissibility",
+    "plot_fig7",
+    "plot_fig8",
+    "plot_fig12",
+    "plot_fig13",
+    "close",
+]
+
+MODEL_LABELS = {"quarter": "quarter (2 DOF)", "half": "half (4 DOF)", "full": "full (7 DOF)"}
+MODEL_STYLES = {
+    "quarter": dict(color="tab:orange", linestyle="--"),
+    "half": dict(color="tab:green", linestyle="-."),
+    "full": dict(color="tab:blue", linestyle="-"),
+}
+RSA_LABELS = {"Q": "quarter RSA", "F": "front RSA", "R": "rear RSA", "FL": "front left RSA",
+              "FR": "front right RSA", "RL": "rear left RSA", "RR": "rear right RSA"}
+COG_LABELS = {"centre": "COG at centre", "a": "COG a (right)", "b": "COG b (front)",
+              "c": "COG c (front right)"}
+POWER_LABEL = "mean harvested power / Y$^2$ [W/m$^2$]"
+
+
+def close(figure) -> None:
+    """Release a figure's memory."""
+    plt.close(figure)
+
+
+def _finish(ax, title=None):
+    ax.set_xlabel("excitation frequency [Hz]")
+    ax.set_ylabel(POWER_LABEL)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=10)
+
+
+def plot_transmissibility(result, title=None):
+    """One model: each RSA and the total against frequency."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for name, values in result.per_rsa_w_per_m2.items():
+        ax.plot(result.frequency_hz, values, label=RSA_LABELS.get(name, name), linewidth=1.2)
+    if len(result.per_rsa_w_per_m2) > 1:
+        ax.plot(result.frequency_hz, result.total_w_per_m2, color="black", linewidth=1.8,
+                label="total")
+    _finish(ax, title or f"{MODEL_LABELS.get(result.model_name, result.model_name)} model, "
+                         f"wheel {result.excitation} excited")
+    fig.tight_layout()
+    return fig
+
+
+def plot_fig7(comparison):
+    """Fig. 7: total power transmissibility, (a) full vs quarter, (b) full vs half."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for ax, other, tag in zip(axes, ("quarter", "half"), ("a", "b")):
+        for name in ("full", other):
+            if name not in comparison.results:
+                continue
+            r = comparison.results[name]
+            ax.plot(r.frequency_hz, r.total_w_per_m2, label=f"{MODEL_LABELS[name]}, "
+                    f"wheel {r.excitation} excited", **MODEL_STYLES[name])
+        _finish(ax, f"({tag}) full and {other} models: total of all RSAs")
+    axes[1].set_ylabel("")
+    fig.tight_layout()
+    return fig
+
+
+def _per_rsa_grid(curves_by_label, frequency_hz, suptitle):
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
+    for ax, rsa, tag in zip(axes.ravel(), ("FR", "FL", "RR", "RL"), "abcd"):
+        for label, (per_rsa, style) in curves_by_label.items():
+            ax.plot(frequency_hz, per_rsa[rsa], label=label, **style)
+        _finish(ax, f"({tag}) {RSA_LABELS[rsa]}")
+    fig.suptitle(suptitle, fontsize=11)
+    fig.tight_layout()
+    return fig
+
+
+def plot_fig8(full_result):
+    """Fig. 8: each RSA of the full model, front right wheel excited."""
+    curves = {"full (7 DOF)": (full_result.per_rsa_w_per_m2, dict(color="tab:blue"))}
+    return _per_rsa_grid(curves, full_result.frequency_hz,
+                         "Full model, front right wheel excited: power of each RSA")
+
+
+_COG_STYLES = {"centre": dict(color="black", linestyle=":"), "a": dict(color="tab:red"),
+               "b": dict(color="tab:purple", linestyle="--"), "c": dict(color="tab:cyan", linestyle="-.")}
+
+
+def plot_fig12(cog_comparison):
+    """Fig. 12: each RSA of the full model for each COG position (FR excited)."""
+    curves = {COG_LABELS[p]: (r.per_rsa_w_per_m2, _COG_STYLES[p])
+              for p, r in cog_comparison.results.items()}
+    return _per_rsa_grid(curves, cog_comparison.frequency_hz,
+                         "Full model, front right wheel excited, COG shifted: power of each RSA")
+
+
+def plot_fig13(cog_comparison):
+    """Fig. 13: total of the full model for each COG position (FR excited)."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for p, r in cog_comparison.results.items():
+        ax.plot(r.frequency_hz, r.total_w_per_m2, label=COG_LABELS[p], **_COG_STYLES[p])
+    _finish(ax, "Full model, front right wheel excited: total of the four RSAs")
+    fig.tight_layout()
+    return fig
+
+
+def plot_cog_positions(distances_by_position, wheelbase_m, track_width_m):
+    """Fig. 11: top view of the vehicle with the COG positions."""
+    fig, ax = plt.subplots(figsize=(5.5, 6))
+    half_track = track_width_m / 2
+    # Geometric centre at the origin; x forward (up the page), y to the left.
+    ax.add_patch(plt.Rectangle((-half_track, -wheelbase_m / 2), track_width_m, wheelbase_m,
+                               fill=False, linewidth=1.5))
+    for xw in (-half_track, half_track):
+        for yw in (-wheelbase_m / 2, wheelbase_m / 2):
+            ax.add_patch(plt.Rectangle((xw - 0.08, yw - 0.2), 0.16, 0.4, color="0.3"))
+    for p, d in distances_by_position.items():
+        lateral = d["cog_to_left_track_m"] - half_track   # + to the right of centre
+        longitudinal = wheelbase_m / 2 - d["cog_to_front_axle_m"]  # + towards the front
+        style = _COG_STYLES[p]
+        ax.plot(lateral, longitudinal, marker="o", markersize=9, linestyle="none",
+                color=style["color"], label=f"{COG_LABELS[p]}: l_f={d['cog_to_front_axle_m']:.2f} m, "
+                                            f"l_l={d['cog_to_left_track_m']:.2f} m")
+    ax.annotate("front", xy=(0, wheelbase_m / 2 + 0.35), ha="center")
+    ax.text(-half_track - 0.05, 0, "left", rotation=90, va="center", ha="right")
+    ax.text(half_track + 0.05, 0, "right", rotation=90, va="center", ha="left")
+    ax.set_xlim(-half_track - 0.5, half_track + 0.5)
+    ax.set_ylim(-wheelbase_m / 2 - 0.6, wheelbase_m / 2 + 0.7)
+    ax.set_aspect("equal")
+    ax.set_xlabel("lateral position from the geometric centre, right positive [m]")
+    ax.set_ylabel("longitudinal position, front positive [m]")
+    ax.legend(loc="lower center", fontsize=7, bbox_to_anchor=(0.5, -0.42))
+    ax.set_title("Top view: centre of gravity positions (Fig. 11)", fontsize=10)
+    fig.tight_layout()
+    return fig
