@@ -477,6 +477,8 @@ class RoadProfile:
         1 = right); a 1-D array is one track. Stored as a read-only float array.
     slope : array_like
         Slope dz/ds [-] at the grid points, the shape of ``elevation_m``.
+    max_spatial_frequency_cycles_per_m : float, optional
+        Highest spatial frequency of the content, if known (set by :func:`generate_road`).
 
     Attributes
     ----------
@@ -490,6 +492,9 @@ class RoadProfile:
     # Arrays stay out of the repr (a road has hundreds of thousands of points).
     elevation_m: np.ndarray = field(repr=False)
     slope: np.ndarray = field(repr=False)
+    # Highest spatial frequency the profile holds, when known (a generated road's band
+    # edge); the time-step check uses it, else the grid's Nyquist frequency.
+    max_spatial_frequency_cycles_per_m: float | None = None
     n_tracks: int = field(init=False)
     length_m: float = field(init=False)
 
@@ -772,5 +777,6 @@ def generate_road(
     idx = np.arange(n_intervals + 1) % n_fft
     signals = signals[:, idx]
     return RoadProfile(
-        spacing_m=spacing, elevation_m=signals[:n_tracks], slope=signals[n_tracks:]
+        spacing_m=spacing, elevation_m=signals[:n_tracks], slope=signals[n_tracks:],
+        max_spatial_frequency_cycles_per_m=spectrum.n_max_cycles_per_m,
     )

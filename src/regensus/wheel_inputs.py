@@ -1,0 +1,274 @@
+"""The one path from roads to models: a road in space and a speed in time give wheel inputs.
+
+The vehicle's front axle is at road position ``start_m + s(t)``, with s(t) the integral
+of the speed. A wheel ``behind_front_axle_m`` behind it sees the road at
+``start_m + s(t) - behind_front_axle_m``: its displacement is the road elevation there and
+its rate the road slope times the speed, y' = z'(s) v(t). The default start puts the
+rear axle at the road's origin, so every wheel is on the road from t = 0. A stopped vehicle
+(v = 0) sees a road that does not change.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from .errors import InputError
+from .models import SuspensionModel
+
+__all__ = [
+    "SpeedProfile",
+    "ConstantSpeed",
+    "SpeedTrace",
+    "WheelInputs",
+    "as_speed_profile",
+    "check_time_grid",
+    "wheel_inputs",
+    "road_bandwidth_cycles_per_m",
+]
+
+
+class SpeedProfile(Protocol):
+    """Anything with a speed and a travelled distance as functions of time."""
+
+    def speed_at(self, time_s): ...
+
+    def position_at(self, time_s): ...
+
+
+@dataclass(frozen=True)
+class ConstantSpeed:
+    """A constant vehicle speed [m/s] (0 is a stopped vehicle)."""
+
+    speed_m_per_s: float
+
+    def __post_init__(self) -> None:
+        v = self.speed_m_per_s
+        if not math.isfinite(v) or v < 0:
+            raise InputError(f"speed = {v!r} m/s: must be finite and >= 0")
+
+    @property
+    def duration_s(self) -> float:
+        return math.inf
+
+    def speed_at(self, time_s):
+        return np.full_like(np.asarray(time_s, dtype=float), self.speed_m_per_s)
+
+    def position_at(self, time_s):
+        return self.speed_m_per_s * np.asarray(time_s, dtype=float)
+
+
+@dataclass(frozen=True)
+class SpeedTrace:
+    """A speed trace v(t), linear between samples; its distance is integrated exactly.
+
+    Attributes
+    ----------
+    time_s : ndarray
+        Strictly increasing sample times [s].
+    speed_m_per_s : ndarray
+        Speeds at those times, finite and >= 0 [m/s].
+    """
+
+    time_s: np.ndarray
+    speed_m_per_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.time_s, dtype=float)
+        v = np.asarray(self.speed_m_per_s, dtype=float)
+        if t.ndim != 1 or v.shape != t.shape:
+            raise InputError(f"speed trace: time_s ({t.shape}) and speed_m_per_s ({v.shape}) "
+                             f"must be 1-D arrays of equal length")
+        if t.size < 2:
+            raise InputError("speed trace: needs at least two samples")
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise InputError("speed trace: time_s must be finite and strictly increasing")
+        bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
+        if bad.size:
+            k = int(bad[0])
+            raise InputError(f"speed trace: speed_m_per_s[{k}] = {v[k]!r} at t = {t[k]!r} s: "
+                             f"speeds must be finite and >= 0")
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "speed_m_per_s", v)
+        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
+        object.__setattr__(self, "_cumulative_m", cumulative)
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+    def _check(self, t: np.ndarray) -> None:
+        if t.size and (t.min() < self.time_s[0] or t.max() > self.time_s[-1] * (1 + 1e-12)):
+            raise InputError(f"speed trace covers {self.time_s[0]:g} to {self.time_s[-1]:g} s, "
+                             f"shorter than the requested {t.min():g} to {t.max():g} s")
+
+    def speed_at(self, time_s):
+        t = np.asarray(time_s, dtype=float)
+        self._check(t)
+        return np.interp(t, self.time_s, self.speed_m_per_s)
+
+    def position_at(self, time_s):
+        """Distance travelled since the first sample [m] (piecewise quadratic, exact)."""
+        t = np.asarray(time_s, dtype=float)
+        self._check(t)
+        k = np.clip(np.searchsorted(self.time_s, t, side="right") - 1, 0, self.time_s.size - 2)
+        t0 = self.time_s[k]
+        dt = t - t0
+        v0 = self.speed_m_per_s[k]
+        slope = (self.speed_m_per_s[k + 1] - v0) / (self.time_s[k + 1] - t0)
+        return self._cumulative_m[k] + v0 * dt + 0.5 * slope * dt ** 2
+
+
+def as_speed_profile(speed) -> SpeedProfile:
+    """A number becomes :class:`ConstantSpeed`; a profile object is returned as it is."""
+    if isinstance(speed, (int, float, np.floating, np.integer)):
+        return ConstantSpeed(float(speed))
+    if hasattr(speed, "speed_at") and hasattr(speed, "position_at"):
+        return speed
+    raise InputError(f"speed {speed!r}: must be a number [m/s] or a speed profile")
+
+
+def check_time_grid(time_s) -> tuple[np.ndarray, float]:
+    """Check a uniform time grid and return it with its step.
+
+    Raises
+    ------
+    InputError
+        If times are not finite, fewer than 2, not strictly increasing, or not uniform.
+    """
+    t = np.asarray(time_s, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise InputError(f"time_s: needs a 1-D array of at least 2 samples (got shape {t.shape})")
+    if not np.all(np.isfinite(t)):
+        k = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise InputError(f"time_s[{k}] = {t[k]!r}: times must be finite")
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise InputError(f"time_s[{k + 1}] = {t[k + 1]!r} after {t[k]!r}: times must be sorted "
+                         f"and strictly increasing")
+    step = (t[-1] - t[0]) / (t.size - 1)
+    if np.max(np.abs(steps - step)) > 1e-6 * step:
+        raise InputError("time_s: the exact discretization needs a uniform time step "
+                         f"(steps range from {steps.min():g} to {steps.max():g} s)")
+    return t, float(step)
+
+
+def road_bandwidth_cycles_per_m(road) -> float:
+    """Highest spatial frequency a road contains [cycle/m] (for the time-step check)."""
+    for attribute in ("max_spatial_frequency_cycles_per_m",):
+        value = getattr(road, attribute, None)
+        if value is not None:
+            return float(value)
+    if hasattr(road, "wavelength_m"):
+        return 1.0 / float(road.wavelength_m)
+    spectrum = getattr(road, "spectrum", None)
+    if spectrum is not None and hasattr(spectrum, "n_max_cycles_per_m"):
+        return float(spectrum.n_max_cycles_per_m)
+    if hasattr(road, "spacing_m"):
+        return 0.5 / float(road.spacing_m)
+    return 0.0
+
+
+@dataclass(frozen=True)
+class WheelInputs:
+    """Road displacement and rate under each wheel, sampled on a uniform time grid.
+
+    Attributes
+    ----------
+    time_s : ndarray, shape (N,)
+    step_s : float
+    displacement_m : ndarray, shape (N, n_corners)
+    rate_m_per_s : ndarray, shape (N, n_corners)
+    front_axle_position_m : ndarray, shape (N,)
+        Road position of the front axle.
+    speed_m_per_s : ndarray, shape (N,)
+    corner_names : tuple of str
+    """
+
+    time_s: np.ndarray
+    step_s: float
+    displacement_m: np.ndarray
+    rate_m_per_s: np.ndarray
+    front_axle_position_m: np.ndarray
+    speed_m_per_s: np.ndarray
+    corner_names: tuple
+
+    @property
+    def stacked(self) -> np.ndarray:
+        """The model input u = [y, y'] per sample, shape (N, 2 n_corners)."""
+        return np.hstack([self.displacement_m, self.rate_m_per_s])
+
+
+#: Samples per period required of the highest road frequency and the fastest mode.
+MIN_SAMPLES_PER_PERIOD = 8
+
+
+def _check_step(model: SuspensionModel, step_s: float, road_hz: float) -> None:
+    from .modal import modal_analysis
+
+    mechanical_hz = max(m.natural_frequency_hz for m in modal_analysis(model).oscillatory_modes)
+    for label, f in (("the road content", road_hz),
+                     (f"the {model.name} model's fastest mechanical mode", mechanical_hz)):
+        if f > 0 and step_s * f * MIN_SAMPLES_PER_PERIOD > 1.0:
+            suggest = 1.0 / (20.0 * f)
+            raise InputError(
+                f"time step {step_s:g} s is too coarse for {label} at {f:.4g} Hz "
+                f"(needs at least {MIN_SAMPLES_PER_PERIOD} samples per period, step <= "
+                f"{1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s); use a step of {suggest:.3g} s or less")
+
+
+def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | None = None,
+                 check_step: bool = True) -> WheelInputs:
+    """Sample each wheel's road input along a drive.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        Gives the corners, their distance behind the front axle and their track.
+    road : Road
+        Any road of :mod:`regensus.roads` (``evaluate(position_m, track)``, ``length_m``).
+    speed : float or SpeedProfile
+        Constant speed [m/s] or a speed trace (e.g. a driving cycle).
+    time_s : array_like
+        Uniform, strictly increasing sample times [s].
+    start_m : float, optional
+        Road position of the front axle at t = 0; default the largest distance of a wheel
+        behind the front axle (the rear axle starts at the road origin).
+    check_step : bool
+        Reject a step too coarse for the road content or the fastest mechanical mode.
+    """
+    t, step = check_time_grid(time_s)
+    profile = as_speed_profile(speed)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    if not math.isfinite(offset):
+        raise InputError(f"start_m = {start_m!r}: must be finite")
+    travelled = np.asarray(profile.position_at(t), dtype=float)
+    v = np.asarray(profile.speed_at(t), dtype=float)
+    if np.any(v < 0) or not np.all(np.isfinite(v)):
+        raise InputError("speed: must be finite and >= 0 at every sample")
+    front = offset + travelled - float(profile.position_at(t[:1])[0])
+    length = float(getattr(road, "length_m", math.inf))
+    rear_start = front[0] - max(c.behind_front_axle_m for c in model.corners)
+    if rear_start < 0:
+        raise InputError(f"start_m = {offset:g} m: puts a wheel before the road's start "
+                         f"(position {rear_start:g} m)")
+    if front[-1] > length:
+        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
+                         f"axle reaches {front[-1]:g} m")
+    if check_step:
+        _check_step(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
+    nc = model.n_corners
+    y = np.empty((t.size, nc))
+    rate = np.empty((t.size, nc))
+    cache = {}
+    for i, corner in enumerate(model.corners):
+        key = (corner.behind_front_axle_m, corner.track if getattr(road, "n_tracks", 1) > 1 else 0)
+        if key not in cache:
+            z, slope = road.evaluate(front - corner.behind_front_axle_m, key[1])
+            cache[key] = (np.asarray(z, dtype=float), np.asarray(slope, dtype=float) * v)
+        y[:, i], rate[:, i] = cache[key]
+    return WheelInputs(t, step, y, rate, front, v, model.corner_names)
