@@ -28,6 +28,8 @@ __all__ = [
     "check_time_grid",
     "wheel_inputs",
     "road_bandwidth_cycles_per_m",
+    "HarmonicWheelInputs",
+    "harmonic_wheel_inputs",
 ]
 
 
@@ -272,3 +274,39 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
             cache[key] = (np.asarray(z, dtype=float), np.asarray(slope, dtype=float) * v)
         y[:, i], rate[:, i] = cache[key]
     return WheelInputs(t, step, y, rate, front, v, model.corner_names)
+
+
+@dataclass(frozen=True)
+class HarmonicWheelInputs:
+    """Steady harmonic wheel inputs of a sine road at constant speed.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Excitation frequency v / wavelength [Hz].
+    amplitudes_m : ndarray, complex, shape (n_corners,)
+        y_j(t) = Re(amplitudes_m[j] e^{i 2 pi f t}).
+    """
+
+    frequency_hz: float
+    amplitudes_m: np.ndarray
+
+
+def harmonic_wheel_inputs(model: SuspensionModel, road, speed_m_per_s: float,
+                          start_m: float | None = None) -> HarmonicWheelInputs:
+    """The complex wheel amplitudes that a :class:`~regensus.roads.SineRoad` gives at a speed.
+
+    The same geometry as :func:`wheel_inputs` (start position, delays behind the front
+    axle), written as phasors: z(s) = A sin(2 pi s / lambda + phi) at s = s0 + v t - d is
+    Re(-i A e^{i (2 pi (s0 - d) / lambda + phi)} e^{i 2 pi (v / lambda) t}).
+    """
+    for attribute in ("amplitude_m", "wavelength_m"):
+        if not hasattr(road, attribute):
+            raise InputError("harmonic wheel inputs need a sine road (amplitude_m, wavelength_m)")
+    v = float(ConstantSpeed(float(speed_m_per_s)).speed_m_per_s)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    phase0 = float(getattr(road, "phase_rad", 0.0))
+    k = 2 * np.pi / road.wavelength_m
+    delays = np.array([c.behind_front_axle_m for c in model.corners])
+    amplitudes = -1j * road.amplitude_m * np.exp(1j * (k * (offset - delays) + phase0))
+    return HarmonicWheelInputs(v / road.wavelength_m, amplitudes)
