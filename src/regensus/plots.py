@@ -146,3 +146,39 @@ def plot_cog_positions(distances_by_position, wheelbase_m, track_width_m):
     ax.set_title("Top view: centre of gravity positions (Fig. 11)", fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def plot_fig9(amplitude_m, wavelength_m, length_m=5.0):
+    """Fig. 9: the sine road profile."""
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    s = np.linspace(0.0, length_m, 1001)
+    ax.plot(s, amplitude_m * np.sin(2 * np.pi * s / wavelength_m), color="tab:brown")
+    ax.set_xlabel("distance along the road [m]")
+    ax.set_ylabel("road elevation [m]")
+    ax.set_title(f"Sine road: amplitude {amplitude_m:g} m, wavelength {wavelength_m:g} m "
+                 f"(left track = right track)", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_fig10(study):
+    """Fig. 10: total averaged harvested power vs speed, scaled to a whole vehicle."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    markers = {"quarter": "s", "half": "^", "full": "o"}
+    for name in ("full", "half", "quarter"):
+        if name not in study.results:
+            continue
+        r = study.results[name]
+        scale = r.vehicle_scale
+        label = MODEL_LABELS[name] if scale == 1 else f"{scale} x {MODEL_LABELS[name]}"
+        ax.plot(study.speeds_m_per_s, scale * r.total_power_w, marker=markers[name],
+                label=label, **MODEL_STYLES[name])
+    ax.set_xlabel("vehicle speed [m/s]")
+    ax.set_ylabel("total averaged harvested power [W]")
+    ax.set_title(f"Sine road (A = {study.amplitude_m:g} m, wavelength {study.wavelength_m:g} m), "
+                 f"{study.method}-domain", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return fig

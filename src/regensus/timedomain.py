@@ -1,0 +1,280 @@
+"""Time-domain simulation of a suspension model, with an exact energy account.
+
+The model's state space is discretized exactly with first-order-hold inputs
+(:mod:`regensus.lti`), so the electrical pole near -2e5 1/s needs no micro-steps. Every
+energy and mean power is an exact integral of a quadratic form of ``w = [x; u; d]``
+(state, input, input slope of the step): the account closes to rounding.
+
+Energy account over a run, for the inputs as the model sees them (road displacement y,
+piecewise linear, with slope d_y; road rate y' fed to the tyre damper)::
+
+    road work  = int sum_i [k_t (y_i - w_i) d_y,i + c_t (y'_i - w'_i) y'_i] dt
+               = tyre damping + shock damping + loss damping + coil resistance
+                 + harvested (load resistance) + change of stored energy
+
+with stored energy 1/2 q'^T M q' + 1/2 k_s |S q|^2 + 1/2 k_t |E q - y|^2 + 1/2 L_e |I|^2
+(masses, inerters, springs, tyres, inductances).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+from .lti import LTISimulator
+from .models import SuspensionModel
+from .wheel_inputs import WheelInputs
+
+__all__ = ["EnergyAccount", "TimeDomainResult", "TimeDomainSimulator", "simulate"]
+
+_DISSIPATION_TERMS = ("tyre_damping", "shock_damping", "loss_damping", "coil_resistance")
+
+
+@dataclass(frozen=True)
+class EnergyAccount:
+    """Energy account of a run [J].
+
+    ``road_work_j = dissipated_j + harvested_j + stored_change_j`` up to rounding; the
+    relative imbalance is reported.
+    """
+
+    road_work_j: float
+    tyre_damping_j: float
+    shock_damping_j: float
+    loss_damping_j: float
+    coil_resistance_j: float
+    harvested_j: float
+    stored_initial_j: float
+    stored_final_j: float
+
+    @property
+    def dissipated_j(self) -> float:
+        return self.tyre_damping_j + self.shock_damping_j + self.loss_damping_j + self.coil_resistance_j
+
+    @property
+    def stored_change_j(self) -> float:
+        return self.stored_final_j - self.stored_initial_j
+
+    @property
+    def imbalance_j(self) -> float:
+        return self.road_work_j - (self.dissipated_j + self.harvested_j + self.stored_change_j)
+
+    @property
+    def relative_imbalance(self) -> float:
+        """|imbalance| over the largest term of the account."""
+        scale = max(abs(self.road_work_j), self.dissipated_j + self.harvested_j,
+                    abs(self.stored_initial_j), abs(self.stored_final_j), np.finfo(float).tiny)
+        return abs(self.imbalance_j) / scale
+
+    def to_dict(self) -> dict:
+        return {
+            "road_work_j": self.road_work_j,
+            "tyre_damping_j": self.tyre_damping_j,
+            "shock_damping_j": self.shock_damping_j,
+            "loss_damping_j": self.loss_damping_j,
+            "coil_resistance_j": self.coil_resistance_j,
+            "harvested_j": self.harvested_j,
+            "stored_change_j": self.stored_change_j,
+            "relative_imbalance": self.relative_imbalance,
+        }
+
+
+@dataclass(frozen=True)
+class TimeDomainResult:
+    """What a simulation returns.
+
+    Attributes
+    ----------
+    model_name : str
+    corner_names : tuple of str
+    step_s : float
+    time_s : ndarray or None
+        Sample times (None in totals-only mode).
+    series : dict of str to ndarray
+        Time series by output name (empty in totals-only mode): ``stroke_<c>_m``,
+        ``stroke_rate_<c>_m_per_s``, ``current_<c>_a``, ``voltage_<c>_v``,
+        ``tyre_force_<c>_n``, ``harvested_power_<c>_w``, ``total_harvested_power_w``,
+        body accelerations (``heave_acceleration_m_per_s2``, ...).
+    mean_power_per_rsa_w : dict of str to float
+        Exact time mean of R_e I^2 over the averaging interval [W].
+    mean_total_power_w : float
+    averaging_start_s, averaging_stop_s : float
+    energy : EnergyAccount
+        Over the whole run.
+    final_state : ndarray
+    """
+
+    model_name: str
+    corner_names: tuple
+    step_s: float
+    time_s: np.ndarray | None
+    series: dict
+    mean_power_per_rsa_w: dict
+    mean_total_power_w: float
+    averaging_start_s: float
+    averaging_stop_s: float
+    energy: EnergyAccount
+    final_state: np.ndarray
+
+
+class TimeDomainSimulator:
+    """Exact simulator of one model at one time step, reusable across runs.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+    step_s : float
+        Sample step of the inputs [s].
+    method : {"auto", "modal", "blocked"}
+        Propagation method of :class:`regensus.lti.LTISimulator`.
+    """
+
+    def __init__(self, model: SuspensionModel, step_s: float, method: str = "auto") -> None:
+        self.model = model
+        ss = model.state_space
+        self.state_space = ss
+        self._lti = LTISimulator(ss.A, ss.B, ss.C, ss.D, step_s, method=method)
+        self._forms, self._stored = self._quadratic_forms()
+
+    @property
+    def step_s(self) -> float:
+        return self._lti.step_s
+
+    def _quadratic_forms(self):
+        m = self.model
+        n, nc, ns = m.n_dofs, m.n_corners, m.n_states
+        size = ns + 4 * nc
+        q, qd = np.arange(n), n + np.arange(n)
+        cur = 2 * n + np.arange(nc)
+        uy, urate = ns + np.arange(nc), ns + nc + np.arange(nc)
+        dy = ns + 2 * nc + np.arange(nc)
+        S, E = m.stroke_matrix, m.wheel_matrix
+
+        def vec(indices, values):
+            v = np.zeros(size)
+            np.add.at(v, indices, values)
+            return v
+
+        def outer(a, b=None):
+            b = a if b is None else b
+            return 0.5 * (np.outer(a, b) + np.outer(b, a))
+
+        forms = {}
+        Re, R = m.harvester.load_resistance_ohm, m.harvester.coil_resistance_ohm
+        for i, c in enumerate(m.corner_names):
+            forms[f"harvested_{c}"] = Re * outer(vec([cur[i]], [1.0]))
+        zeros = np.zeros((size, size))
+        tyre, shock, loss, coil, road = (zeros.copy() for _ in range(5))
+        for i in range(nc):
+            stroke_rate = vec(qd, S[i])
+            shock += m.shock_damping[i] * outer(stroke_rate)
+            loss += m.loss_damping[i] * outer(stroke_rate)
+            coil += R * outer(vec([cur[i]], [1.0]))
+            rel_rate = vec(np.r_[urate[i], qd], np.r_[1.0, -E[i]])   # y' - w'
+            tyre += m.tyre_damping[i] * outer(rel_rate)
+            deflection = vec(np.r_[uy[i], q], np.r_[1.0, -E[i]])     # y - w
+            road += m.tyre_stiffness[i] * outer(deflection, vec([dy[i]], [1.0]))
+            road += m.tyre_damping[i] * outer(rel_rate, vec([urate[i]], [1.0]))
+        forms.update(tyre_damping=tyre, shock_damping=shock, loss_damping=loss,
+                     coil_resistance=coil, road_work=road)
+        stored = np.zeros((size, size))
+        stored[np.ix_(qd, qd)] += 0.5 * m.mass_matrix
+        stored[np.ix_(q, q)] += 0.5 * S.T @ (m.suspension_stiffness[:, None] * S)
+        for i in range(nc):
+            stored += 0.5 * m.tyre_stiffness[i] * outer(vec(np.r_[uy[i], q], np.r_[1.0, -E[i]]))
+        stored[np.ix_(cur, cur)] += 0.5 * m.harvester.coil_inductance_h * np.eye(nc)
+        forms["stored_energy"] = stored
+        return forms, stored
+
+    def run(self, inputs, x0=None, averaging_start_s: float = 0.0, keep_series: bool = True,
+            chunk_size: int | None = None) -> TimeDomainResult:
+        """Simulate the model under sampled wheel inputs.
+
+        Parameters
+        ----------
+        inputs : WheelInputs or array_like (N, 2 n_corners)
+            Wheel inputs from :func:`regensus.wheel_inputs.wheel_inputs`, or the stacked
+            model input ``[y, y']`` sampled at this simulator's step.
+        x0 : array_like, optional
+            Initial state (default at rest).
+        averaging_start_s : float
+            Mean powers are taken from this time (snapped to a sample) to the end, e.g.
+            after a transient; the energy account always covers the whole run.
+        keep_series : bool
+            Keep time series (default). False keeps only running totals (mean powers and
+            the energy account): memory does not grow with the run length.
+        """
+        if isinstance(inputs, WheelInputs):
+            if abs(inputs.step_s - self.step_s) > 1e-9 * self.step_s:
+                raise InputError(f"wheel inputs sampled every {inputs.step_s:g} s, but the "
+                                 f"simulator steps {self.step_s:g} s")
+            if inputs.corner_names != self.model.corner_names:
+                raise InputError(f"wheel inputs for wheels {inputs.corner_names}, the "
+                                 f"{self.model.name} model has {self.model.corner_names}")
+            u = inputs.stacked
+            t0 = float(inputs.time_s[0])
+        else:
+            u = np.asarray(inputs, dtype=float)
+            t0 = 0.0
+        if u.ndim != 2 or u.shape[1] != 2 * self.model.n_corners:
+            raise InputError(f"inputs of shape {u.shape}: the {self.model.name} model needs "
+                             f"(N, {2 * self.model.n_corners}) samples of [road, road rate]")
+        n_samples = u.shape[0]
+        duration = (n_samples - 1) * self.step_s
+        if not np.isfinite(averaging_start_s) or not 0 <= averaging_start_s < duration:
+            raise InputError(f"averaging_start_s = {averaging_start_s!r}: must lie in "
+                             f"[0, {duration:g}) s, inside the run")
+        start_index = int(round(averaging_start_s / self.step_s))
+        start_index = min(start_index, n_samples - 2)
+        kwargs = {} if chunk_size is None else {"chunk_size": chunk_size}
+        result = self._lti.simulate(u, x0, quadratic_forms=self._forms,
+                                    integrate_from_index=start_index, windows=[(0, None)],
+                                    keep_outputs=keep_series, **kwargs)
+        whole = result.windows[0]
+        energy = EnergyAccount(
+            road_work_j=whole.integrals["road_work"],
+            tyre_damping_j=whole.integrals["tyre_damping"],
+            shock_damping_j=whole.integrals["shock_damping"],
+            loss_damping_j=whole.integrals["loss_damping"],
+            coil_resistance_j=whole.integrals["coil_resistance"],
+            harvested_j=sum(whole.integrals[f"harvested_{c}"] for c in self.model.corner_names),
+            stored_initial_j=whole.start_values["stored_energy"],
+            stored_final_j=whole.stop_values["stored_energy"],
+        )
+        means = result.interval.means
+        per_rsa = {c: float(means[f"harvested_{c}"]) for c in self.model.corner_names}
+        series = {}
+        time_s = None
+        if keep_series:
+            time_s = t0 + self.step_s * np.arange(n_samples)
+            outputs = result.outputs
+            for k, name in enumerate(self.state_space.output_names):
+                series[name] = outputs[:, k]
+            Re = self.model.harvester.load_resistance_ohm
+            total = np.zeros(n_samples)
+            for c in self.model.corner_names:
+                power = Re * series[f"current_{c}_a"] ** 2
+                series[f"harvested_power_{c}_w"] = power
+                total += power
+            series["total_harvested_power_w"] = total
+        return TimeDomainResult(
+            model_name=self.model.name,
+            corner_names=self.model.corner_names,
+            step_s=self.step_s,
+            time_s=time_s,
+            series=series,
+            mean_power_per_rsa_w=per_rsa,
+            mean_total_power_w=float(sum(per_rsa.values())),
+            averaging_start_s=t0 + result.interval.start_s,
+            averaging_stop_s=t0 + result.interval.stop_s,
+            energy=energy,
+            final_state=result.final_state,
+        )
+
+
+def simulate(model: SuspensionModel, inputs: WheelInputs, x0=None, averaging_start_s: float = 0.0,
+             keep_series: bool = True) -> TimeDomainResult:
+    """Simulate `model` under `inputs` (see :meth:`TimeDomainSimulator.run`)."""
+    return TimeDomainSimulator(model, inputs.step_s).run(inputs, x0, averaging_start_s, keep_series)
