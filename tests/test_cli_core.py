@@ -181,8 +181,6 @@ def test_calibrate_text(capsys):
     assert "9 Hz" in out
 
 
-@pytest.mark.xfail(strict=True, reason="cli.calibrate reports 'derived' of the INITIAL parameters "
-                   "with only equivalent_mass_kg taken from the solved ones")
 def test_calibrate_derived_values_belong_to_the_solved_parameters(capsys):
     data = run_json(capsys, "calibrate", "--target-peak-hz", "8.0", "--parameter", "harvester.gear_ratio")
     ratio = data["value"]

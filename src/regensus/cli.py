@@ -231,8 +231,7 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
         "model": result.model_name,
         "target_peak_hz": result.target_peak_hz,
         "achieved_peak_hz": result.achieved_peak_hz,
-        "derived": ctx.parameters.to_dict()["derived"] | {
-            "equivalent_mass_kg": result.parameters.harvester.derived().equivalent_mass_kg},
+        "derived": result.parameters.to_dict()["derived"],
     }
     out = ctx.output_dir()
     if out is not None:

@@ -40,17 +40,26 @@ __all__ = [
 EQ3_LOSS_DAMPING = "eq3"
 
 
+def _number(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{name} = {value!r}: must be a number")
+    return float(value)
+
+
 def _positive(name: str, value: float) -> None:
+    value = _number(name, value)
     if not math.isfinite(value) or value <= 0.0:
         raise ParameterError(f"{name} = {value!r}: must be a finite number > 0")
 
 
 def _non_negative(name: str, value: float) -> None:
+    value = _number(name, value)
     if not math.isfinite(value) or value < 0.0:
         raise ParameterError(f"{name} = {value!r}: must be a finite number >= 0")
 
 
 def _fraction(name: str, value: float) -> None:
+    value = _number(name, value)
     if not math.isfinite(value) or not 0.0 < value <= 1.0:
         raise ParameterError(f"{name} = {value!r}: an efficiency must lie in (0, 1]")
 
@@ -187,13 +196,13 @@ class VehicleParameters(_ParameterMixin):
         for key in ("tyre_damping_n_s_per_m", "shock_damping_n_s_per_m"):
             _non_negative(f"vehicle.{key}", getattr(self, key))
         if self.cog_to_front_axle_m is not None:
-            value = self.cog_to_front_axle_m
+            value = _number("vehicle.cog_to_front_axle_m", self.cog_to_front_axle_m)
             if not math.isfinite(value) or not 0.0 < value < self.wheelbase_m:
                 raise ParameterError(
                     f"vehicle.cog_to_front_axle_m = {value!r}: the centre of gravity must lie "
                     f"strictly between the axles, in (0, {self.wheelbase_m!r}) m")
         if self.cog_to_left_track_m is not None:
-            value = self.cog_to_left_track_m
+            value = _number("vehicle.cog_to_left_track_m", self.cog_to_left_track_m)
             if not math.isfinite(value) or not 0.0 < value < self.track_width_m:
                 raise ParameterError(
                     f"vehicle.cog_to_left_track_m = {value!r}: the centre of gravity must lie "
