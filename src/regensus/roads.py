@@ -33,6 +33,7 @@ import scipy.special
 from regensus.errors import InputError, ParameterError
 
 __all__ = [
+    "HermiteWeights",
     "ROAD_CLASSES",
     "ISO_N0_CYCLES_PER_M",
     "Road",
@@ -598,28 +599,62 @@ class RoadProfile:
             A position is off the road or non-finite, or the track index is not 0 or 1.
         """
         row = _track_index(track, self.n_tracks)
-        s = _positions(position_m, self.length_m)
-        h = self.spacing_m
-        u = s / h
+        weights = HermiteWeights.at(_positions(position_m, self.length_m), self.spacing_m,
+                                    self.n_points)
+        return weights.apply(self.elevation_m[row], self.slope[row])
+
+    def sampler(self, position_m: np.ndarray) -> "HermiteWeights":
+        """Interpolation weights at fixed positions, reusable for every profile of this grid.
+
+        A Monte Carlo study drives many road realizations over the same positions; the
+        weights are computed once and :meth:`HermiteWeights.apply` then costs a few array
+        operations per realization.
+        """
+        return HermiteWeights.at(_positions(position_m, self.length_m), self.spacing_m,
+                                 self.n_points)
+
+
+@dataclass(frozen=True, eq=False)
+class HermiteWeights:
+    """Cubic Hermite interpolation weights at fixed positions on a uniform grid.
+
+    With ``t`` the position inside cell ``i`` (0..1) and the slope scaled to ``m = z' h``,
+    elevation ``= a0 z_i + a1 m_i + a2 z_{i+1} + a3 m_{i+1}`` and slope
+    ``= (b0 (z_i - z_{i+1}) + b1 m_i + b2 m_{i+1}) / h``.
+    """
+
+    spacing_m: float
+    n_points: int
+    index: np.ndarray
+    elevation_basis: tuple
+    slope_basis: tuple
+
+    @classmethod
+    def at(cls, position_m: np.ndarray, spacing_m: float, n_points: int) -> "HermiteWeights":
+        h = float(spacing_m)
+        u = np.asarray(position_m, dtype=float) / h
         # The last cell also takes s == length_m (and the tolerated rounding beyond it).
-        i = np.clip(np.floor(u).astype(np.intp), 0, self.n_points - 2)
+        i = np.clip(np.floor(u).astype(np.intp), 0, n_points - 2)
         t = u - i
-        z = self.elevation_m[row]
-        m = self.slope[row] * h  # slope per unit of t
-        z0, z1, m0, m1 = z[i], z[i + 1], m[i], m[i + 1]
         t2 = t * t
         t3 = t2 * t
-        elevation = (
-            (2.0 * t3 - 3.0 * t2 + 1.0) * z0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (3.0 * t2 - 2.0 * t3) * z1
-            + (t3 - t2) * m1
-        )
-        slope = (
-            (6.0 * t2 - 6.0 * t) * (z0 - z1)
-            + (3.0 * t2 - 4.0 * t + 1.0) * m0
-            + (3.0 * t2 - 2.0 * t) * m1
-        ) / h
+        elevation = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + t, 3.0 * t2 - 2.0 * t3, t3 - t2)
+        slope = (6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, 3.0 * t2 - 2.0 * t)
+        return cls(h, int(n_points), i, elevation, slope)
+
+    def apply(self, elevation_row: np.ndarray, slope_row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation [m] and slope [-] of one track's grid values at the positions."""
+        if elevation_row.shape[-1] < self.n_points:
+            raise InputError(f"road profile of {elevation_row.shape[-1]} points is shorter than "
+                             f"the {self.n_points} points these weights were made for")
+        h = self.spacing_m
+        i = self.index
+        z0, z1 = elevation_row[i], elevation_row[i + 1]
+        m0, m1 = slope_row[i] * h, slope_row[i + 1] * h
+        a0, a1, a2, a3 = self.elevation_basis
+        b0, b1, b2 = self.slope_basis
+        elevation = a0 * z0 + a1 * m0 + a2 * z1 + a3 * m1
+        slope = (b0 * (z0 - z1) + b1 * m0 + b2 * m1) / h
         return elevation, slope
 
 

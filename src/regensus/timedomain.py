@@ -104,6 +104,8 @@ class TimeDomainResult:
     energy : EnergyAccount
         Over the whole run.
     final_state : ndarray
+    window_harvested_j : tuple of float
+        Harvested energy of all RSAs in each requested window [J].
     """
 
     model_name: str
@@ -117,6 +119,7 @@ class TimeDomainResult:
     averaging_stop_s: float
     energy: EnergyAccount
     final_state: np.ndarray
+    window_harvested_j: tuple = ()
 
 
 class TimeDomainSimulator:
@@ -189,7 +192,7 @@ class TimeDomainSimulator:
         return forms, stored
 
     def run(self, inputs, x0=None, averaging_start_s: float = 0.0, keep_series: bool = True,
-            chunk_size: int | None = None) -> TimeDomainResult:
+            chunk_size: int | None = None, harvest_windows_s=()) -> TimeDomainResult:
         """Simulate the model under sampled wheel inputs.
 
         Parameters
@@ -205,6 +208,9 @@ class TimeDomainSimulator:
         keep_series : bool
             Keep time series (default). False keeps only running totals (mean powers and
             the energy account): memory does not grow with the run length.
+        harvest_windows_s : sequence of (start_s, stop_s)
+            Extra intervals (times from the first sample, snapped to samples) whose exact
+            harvested energy (all RSAs) is reported in ``window_harvested_j``.
         """
         if isinstance(inputs, WheelInputs):
             if abs(inputs.step_s - self.step_s) > 1e-9 * self.step_s:
@@ -229,8 +235,16 @@ class TimeDomainSimulator:
         start_index = int(round(averaging_start_s / self.step_s))
         start_index = min(start_index, n_samples - 2)
         kwargs = {} if chunk_size is None else {"chunk_size": chunk_size}
+        extra = []
+        for start_s, stop_s in harvest_windows_s:
+            a = int(round(start_s / self.step_s))
+            b = int(round(stop_s / self.step_s))
+            if not 0 <= a < b <= n_samples - 1:
+                raise InputError(f"harvest window ({start_s!r}, {stop_s!r}) s: must lie inside "
+                                 f"the run [0, {duration:g}] s and have positive length")
+            extra.append((a, b))
         result = self._lti.simulate(u, x0, quadratic_forms=self._forms,
-                                    integrate_from_index=start_index, windows=[(0, None)],
+                                    integrate_from_index=start_index, windows=[(0, None)] + extra,
                                     keep_outputs=keep_series, **kwargs)
         whole = result.windows[0]
         energy = EnergyAccount(
@@ -271,6 +285,9 @@ class TimeDomainSimulator:
             averaging_stop_s=t0 + result.interval.stop_s,
             energy=energy,
             final_state=result.final_state,
+            window_harvested_j=tuple(
+                sum(w.integrals[f"harvested_{c}"] for c in self.model.corner_names)
+                for w in result.windows[1:]),
         )
 
 

@@ -30,6 +30,7 @@ __all__ = [
     "road_bandwidth_cycles_per_m",
     "HarmonicWheelInputs",
     "harmonic_wheel_inputs",
+    "DriveSampler",
 ]
 
 
@@ -310,3 +311,73 @@ def harmonic_wheel_inputs(model: SuspensionModel, road, speed_m_per_s: float,
     delays = np.array([c.behind_front_axle_m for c in model.corners])
     amplitudes = -1j * road.amplitude_m * np.exp(1j * (k * (offset - delays) + phase0))
     return HarmonicWheelInputs(v / road.wavelength_m, amplitudes)
+
+
+class DriveSampler:
+    """Wheel inputs of many road realizations along one fixed drive, fast.
+
+    The drive (time grid, speed, start position) fixes where each wheel is on the road at
+    every sample, so the interpolation weights are computed once per distance behind the
+    front axle; each realization then costs a few array operations
+    (:class:`regensus.roads.HermiteWeights`). The inputs equal those of
+    :func:`wheel_inputs` with the same arguments.
+
+    Parameters
+    ----------
+    time_s : array_like
+        Uniform sample times [s].
+    speed : float or SpeedProfile
+    spacing_m : float
+        Grid spacing of the road profiles that will be sampled [m].
+    n_points : int
+        Their number of grid points (a longer profile is accepted).
+    start_m : float
+        Road position of the front axle at t = 0 [m]; give every model the same start so
+        their front wheels meet the same road.
+    """
+
+    def __init__(self, time_s, speed, spacing_m: float, n_points: int, start_m: float) -> None:
+        from .roads import HermiteWeights
+
+        self.time_s, self.step_s = check_time_grid(time_s)
+        profile = as_speed_profile(speed)
+        self.speed_m_per_s = np.asarray(profile.speed_at(self.time_s), dtype=float)
+        travelled = np.asarray(profile.position_at(self.time_s), dtype=float)
+        self.front_axle_position_m = float(start_m) + travelled - travelled[0]
+        self.spacing_m = float(spacing_m)
+        self.n_points = int(n_points)
+        length = self.spacing_m * (self.n_points - 1)
+        if self.front_axle_position_m[-1] > length:
+            raise InputError(f"road of {length:g} m is shorter than the distance driven: the "
+                             f"front axle reaches {self.front_axle_position_m[-1]:g} m")
+        self._weights_type = HermiteWeights
+        self._weights: dict[float, object] = {}
+
+    def _weights_for(self, behind_m: float):
+        if behind_m not in self._weights:
+            position = self.front_axle_position_m - behind_m
+            if position[0] < 0:
+                raise InputError(f"start position puts a wheel {behind_m:g} m behind the front "
+                                 f"axle before the road's start")
+            self._weights[behind_m] = self._weights_type.at(position, self.spacing_m, self.n_points)
+        return self._weights[behind_m]
+
+    def inputs(self, model: SuspensionModel, road) -> WheelInputs:
+        """Wheel inputs of `model` on `road` (a profile on this sampler's grid)."""
+        if abs(road.spacing_m - self.spacing_m) > 1e-12 * self.spacing_m or road.n_points < self.n_points:
+            raise InputError(f"road grid ({road.spacing_m:g} m x {road.n_points}) differs from the "
+                             f"sampler's ({self.spacing_m:g} m x {self.n_points})")
+        nc = model.n_corners
+        y = np.empty((self.time_s.size, nc))
+        rate = np.empty((self.time_s.size, nc))
+        cache = {}
+        for i, corner in enumerate(model.corners):
+            row = corner.track if road.n_tracks == 2 else 0
+            key = (corner.behind_front_axle_m, row)
+            if key not in cache:
+                z, slope = self._weights_for(corner.behind_front_axle_m).apply(
+                    road.elevation_m[row], road.slope[row])
+                cache[key] = (z, slope * self.speed_m_per_s)
+            y[:, i], rate[:, i] = cache[key]
+        return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
+                           self.speed_m_per_s, model.corner_names)
