@@ -182,3 +182,81 @@ def plot_fig10(study):
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     return fig
+
+
+CLASS_COLORS = {"A": "tab:green", "B": "tab:olive", "C": "tab:orange", "D": "tab:brown",
+                "E": "tab:red", "F": "tab:purple", "G": "tab:pink", "H": "black"}
+
+
+def plot_fig14(time_s, profiles_by_class, speed_m_per_s):
+    """Fig. 14: road profiles of several classes as time histories at one speed."""
+    fig, axes = plt.subplots(len(profiles_by_class), 1, figsize=(8, 2.2 * len(profiles_by_class) + 0.6),
+                             sharex=True)
+    axes = np.atleast_1d(axes)
+    for ax, (letter, z) in zip(axes, profiles_by_class.items()):
+        ax.plot(time_s, 1000.0 * z, color=CLASS_COLORS.get(letter, "black"), linewidth=0.8,
+                label=f"ISO 8608 class {letter}")
+        ax.set_ylabel("elevation [mm]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(f"Road profiles under the front wheel at {speed_m_per_s:.3f} m/s "
+                 f"({3.6 * speed_m_per_s:.0f} km/h)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_fig15(cycles):
+    """Fig. 15: speed traces of the driving cycles."""
+    fig, axes = plt.subplots(len(cycles), 1, figsize=(8, 2.3 * len(cycles) + 0.4))
+    axes = np.atleast_1d(axes)
+    for ax, (tag, cycle) in zip(axes, zip("abcdefgh", cycles)):
+        ax.plot(cycle.time_s, cycle.speed_m_per_s, color="tab:blue", linewidth=1.0, label=cycle.name)
+        ax.set_ylabel("speed [m/s]")
+        ax.set_xlabel("time [s]")
+        ax.set_title(f"({tag}) {cycle.name}: {cycle.duration_s:.0f} s, {cycle.distance_m / 1000:.2f} km, "
+                     f"mean {3.6 * cycle.mean_speed_m_per_s:.1f} km/h", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=8)
+        secondary = ax.secondary_yaxis("right", functions=(lambda v: 3.6 * v, lambda k: k / 3.6))
+        secondary.set_ylabel("[km/h]")
+    fig.tight_layout()
+    return fig
+
+
+def plot_fig17(study):
+    """Fig. 17: total averaged power with confidence bars, scaled to a whole vehicle."""
+    classes = study.road_classes
+    fig, axes = plt.subplots(1, len(classes), figsize=(4.2 * len(classes), 4.6), squeeze=False)
+    offsets = {"full": -0.22, "quarter": 0.0, "half": 0.22}
+    markers = {"quarter": "s", "half": "^", "full": "o"}
+    for ax, letter in zip(axes[0], classes):
+        for name in ("full", "quarter", "half"):
+            if name not in study.model_names:
+                continue
+            xs, ys, lo, hi = [], [], [], []
+            for k, cycle in enumerate(study.cycle_names):
+                case = study.cases[(letter, cycle, name)]
+                s = case.vehicle_scale
+                xs.append(k + offsets[name])
+                ys.append(s * case.mean_total_power_w)
+                lo.append(s * (case.mean_total_power_w - case.ci_low_w))
+                hi.append(s * (case.ci_high_w - case.mean_total_power_w))
+            scale = VEHICLE_SCALE_LABEL[name]
+            ax.errorbar(xs, ys, yerr=[lo, hi], fmt=markers[name], capsize=5, markersize=6,
+                        color=MODEL_STYLES[name]["color"], label=f"{scale}{MODEL_LABELS[name]}")
+        ax.set_xticks(range(len(study.cycle_names)))
+        ax.set_xticklabels(study.cycle_names)
+        ax.set_xlim(-0.6, len(study.cycle_names) - 0.4)
+        ax.set_xlabel("driving cycle")
+        ax.set_ylabel("total averaged harvested power [W]")
+        ax.set_title(f"road class {letter}", fontsize=10)
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(loc="best", fontsize=7)
+    fig.suptitle(f"Mean over {study.realizations} road realizations with "
+                 f"{100 * study.confidence:g} % confidence intervals (stops included)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+VEHICLE_SCALE_LABEL = {"quarter": "4 x ", "half": "2 x ", "full": ""}

@@ -52,7 +52,7 @@ class ProgressBar:
         prefix = "\r" if self._tty else ""
         self.stream.write(prefix + text + end)
         self.stream.flush()
-        self._shown = True
+        self._shown = done < self.total
 
     def close(self) -> None:
         """Finish the line if one is open."""
