@@ -362,15 +362,19 @@ class DriveSampler:
             self._weights[behind_m] = self._weights_type.at(position, self.spacing_m, self.n_points)
         return self._weights[behind_m]
 
-    def inputs(self, model: SuspensionModel, road) -> WheelInputs:
-        """Wheel inputs of `model` on `road` (a profile on this sampler's grid)."""
+    def inputs(self, model: SuspensionModel, road, cache: dict | None = None) -> WheelInputs:
+        """Wheel inputs of `model` on `road` (a profile on this sampler's grid).
+
+        Pass the same `cache` dict for several models on the same road to evaluate each
+        wheel position only once.
+        """
         if abs(road.spacing_m - self.spacing_m) > 1e-12 * self.spacing_m or road.n_points < self.n_points:
             raise InputError(f"road grid ({road.spacing_m:g} m x {road.n_points}) differs from the "
                              f"sampler's ({self.spacing_m:g} m x {self.n_points})")
         nc = model.n_corners
         y = np.empty((self.time_s.size, nc))
         rate = np.empty((self.time_s.size, nc))
-        cache = {}
+        cache = {} if cache is None else cache
         for i, corner in enumerate(model.corners):
             row = corner.track if road.n_tracks == 2 else 0
             key = (corner.behind_front_axle_m, row)

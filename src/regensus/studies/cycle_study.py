@@ -234,8 +234,9 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
                              n_tracks=n_tracks, track_width_m=params.vehicle.track_width_m)
         out = np.zeros((len(cycle_names), len(model_objs), 2))
         for i, name in enumerate(cycle_names):
+            evaluated = {}  # each wheel position once per road and cycle, shared by the models
             for j, (model, sim) in enumerate(zip(model_objs, simulators)):
-                inputs = samplers[name].inputs(model, road)
+                inputs = samplers[name].inputs(model, road, evaluated)
                 run = sim.run(inputs, keep_series=False, harvest_windows_s=stop_windows[name])
                 out[i, j, 0] = run.energy.harvested_j
                 out[i, j, 1] = sum(run.window_harvested_j)

@@ -97,7 +97,8 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
         road = generate_road(spectrum, (n_points - 1) * spacing_m, spacing_m,
                              rng=np.random.default_rng(seq), n_tracks=n_tracks,
                              track_width_m=params.vehicle.track_width_m)
-        return np.array([sim.run(sampler.inputs(m, road), averaging_start_s=n_settle * step_s,
+        evaluated = {}
+        return np.array([sim.run(sampler.inputs(m, road, evaluated), averaging_start_s=n_settle * step_s,
                                  keep_series=False).mean_total_power_w
                          for m, sim in zip(model_objs, simulators)])
 
