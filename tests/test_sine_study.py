@@ -189,10 +189,6 @@ def test_bad_study_input(kwargs, fragment):
         sine_speed_study(**args)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "source bug: sine_speed_study (studies/sine_study.py) does not check transient_tolerance: "
-    "0 raises ZeroDivisionError (math.log(1/0)), a value >= 1 gives a negative settling time "
-    "and an InputError about averaging_start_s that does not name the parameter"))
 @pytest.mark.parametrize("tolerance", [0.0, 1.5])
 def test_bad_transient_tolerance_is_an_input_error(tolerance):
     with pytest.raises(InputError, match="transient_tolerance"):

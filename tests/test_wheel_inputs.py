@@ -499,10 +499,6 @@ def test_road_shorter_than_the_distance_driven(models):
         wheel_inputs(models["half"], road, 1.0, grid(0.1, 1e-3), start_m=math.nan)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "source bug: SpeedTrace._check (wheel_inputs.py) tests t.max() > time_s[-1] * (1 + 1e-12); "
-    "for a trace ending at a negative time the tolerance shrinks the trace, so its own last "
-    "sample is reported as outside it"))
 def test_speed_trace_at_negative_times(models):
     trace = SpeedTrace([-10.0, -1.0], [5.0, 5.0])
     assert trace.speed_at(-1.0) == pytest.approx(5.0)

@@ -230,7 +230,7 @@ class TimeDomainSimulator:
         n_samples = u.shape[0]
         duration = (n_samples - 1) * self.step_s
         if not np.isfinite(averaging_start_s) or not 0 <= averaging_start_s < duration:
-            raise InputError(f"averaging_start_s = {averaging_start_s!r}: must lie in "
+            raise InputError(f"averaging_start_s = {float(averaging_start_s)!r}: must lie in "
                              f"[0, {duration:g}) s, inside the run")
         start_index = int(round(averaging_start_s / self.step_s))
         start_index = min(start_index, n_samples - 2)

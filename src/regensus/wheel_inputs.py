@@ -92,7 +92,7 @@ class SpeedTrace:
         bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
         if bad.size:
             k = int(bad[0])
-            raise InputError(f"speed trace: speed_m_per_s[{k}] = {v[k]!r} at t = {t[k]!r} s: "
+            raise InputError(f"speed trace: speed_m_per_s[{k}] = {float(v[k])!r} at t = {float(t[k])!r} s: "
                              f"speeds must be finite and >= 0")
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "speed_m_per_s", v)
@@ -104,7 +104,8 @@ class SpeedTrace:
         return float(self.time_s[-1] - self.time_s[0])
 
     def _check(self, t: np.ndarray) -> None:
-        if t.size and (t.min() < self.time_s[0] or t.max() > self.time_s[-1] * (1 + 1e-12)):
+        slack = 1e-12 * max(1.0, abs(float(self.time_s[-1])))
+        if t.size and (t.min() < self.time_s[0] - slack or t.max() > self.time_s[-1] + slack):
             raise InputError(f"speed trace covers {self.time_s[0]:g} to {self.time_s[-1]:g} s, "
                              f"shorter than the requested {t.min():g} to {t.max():g} s")
 
@@ -147,11 +148,11 @@ def check_time_grid(time_s) -> tuple[np.ndarray, float]:
         raise InputError(f"time_s: needs a 1-D array of at least 2 samples (got shape {t.shape})")
     if not np.all(np.isfinite(t)):
         k = int(np.flatnonzero(~np.isfinite(t))[0])
-        raise InputError(f"time_s[{k}] = {t[k]!r}: times must be finite")
+        raise InputError(f"time_s[{k}] = {float(t[k])!r}: times must be finite")
     steps = np.diff(t)
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0])
-        raise InputError(f"time_s[{k + 1}] = {t[k + 1]!r} after {t[k]!r}: times must be sorted "
+        raise InputError(f"time_s[{k + 1}] = {float(t[k + 1])!r} after {float(t[k])!r}: times must be sorted "
                          f"and strictly increasing")
     step = (t[-1] - t[0]) / (t.size - 1)
     if np.max(np.abs(steps - step)) > 1e-6 * step:

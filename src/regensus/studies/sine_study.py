@@ -78,10 +78,13 @@ class SineStudy:
 
 
 def _check(speeds, amplitude_m, wavelength_m, method):
-    v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    try:
+        v = np.atleast_1d(np.asarray(speeds, dtype=float))
+    except (TypeError, ValueError):
+        raise InputError(f"speeds = {speeds!r}: must be numbers [m/s]") from None
     if v.ndim != 1 or v.size == 0:
         raise InputError("speeds: give at least one speed [m/s]")
-    bad = [x for x in v if not math.isfinite(x) or x < 0]
+    bad = [float(x) for x in v if not math.isfinite(x) or x < 0]
     if bad:
         raise InputError(f"speeds: {bad[0]!r} m/s is invalid; speeds must be finite and >= 0")
     if not math.isfinite(amplitude_m) or amplitude_m <= 0:
@@ -124,6 +127,13 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
         Called with a short message per simulated case.
     """
     v = _check(speeds_m_per_s, amplitude_m, wavelength_m, method)
+    if not (isinstance(transient_tolerance, (int, float)) and 0 < transient_tolerance < 1):
+        raise InputError(f"transient_tolerance = {transient_tolerance!r}: must lie strictly "
+                         f"between 0 and 1 (e.g. 1e-6)")
+    if not isinstance(samples_per_period, int) or samples_per_period < 8:
+        raise InputError(f"samples_per_period = {samples_per_period!r}: must be an integer >= 8")
+    if not isinstance(averaging_periods, int) or averaging_periods < 1:
+        raise InputError(f"averaging_periods = {averaging_periods!r}: must be an integer >= 1")
     params = parameters if parameters is not None else ParameterSet()
     road = SineRoad(amplitude_m, wavelength_m)
     results, transients = {}, {}
