@@ -305,10 +305,6 @@ def test_out_is_an_existing_file(capsys, tmp_path, args):
     assert target.read_text() == "x"
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "cli_roads.road (and studies.road_study.constant_speed_road_study) validate --confidence "
-    "only when --realizations >= 2: 'regensus road --confidence 1.5' exits 0 and silently "
-    "ignores the invalid level, while 'regensus cycle --confidence 1.5' is rejected."))
 def test_road_rejects_bad_confidence_without_realizations(capsys):
     assert_one_error_line(capsys, "road", "--model", "quarter", "--confidence", "1.5",
                           contains="confidence")

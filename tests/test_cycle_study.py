@@ -142,22 +142,17 @@ def test_realization_reproduced_independently(stop_go, stop_go_csv, model_name, 
                          rng=np.random.default_rng(seq))
     time_s = 1e-3 * np.arange(46001)
     inputs = wheel_inputs(model, road, cycle, time_s, start_m=wheelbase)
-    run = TimeDomainSimulator(model, 1e-3).run(inputs, keep_series=False,
+    run = TimeDomainSimulator(model, 1e-3).run(inputs, x0="equilibrium", keep_series=False,
                                                harvest_windows_s=STOP_GO_STOPS_S)
     case = stop_go[("A", "stopgo", model_name)]
     assert case.realizations_w[r] * 46.0 == pytest.approx(run.energy.harvested_j, rel=1e-9)
     stops_j = sum(run.window_harvested_j)
-    assert all(w >= 0 for w in run.window_harvested_j)
+    # Rounding may leave an (empty) stop window a hair below zero.
+    assert all(w >= -1e-12 * run.energy.harvested_j for w in run.window_harvested_j)
     assert case.realizations_moving_w[r] * 38.0 == pytest.approx(run.energy.harvested_j - stops_j,
                                                                  rel=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "run_cycle_study starts every simulation from the zero state (TimeDomainSimulator.run, "
-    "x0=None) while the wheels already stand on road elevations y_j(0) != 0: the vehicle is "
-    "dropped onto the road at t = 0 and harvests a start transient (about 0.3 J for a 3 cm "
-    "elevation on class C) during the opening stop, where a vehicle at rest on an unchanging "
-    "road harvests nothing. The static equilibrium x0 = -A^-1 B [y(0), 0] would remove it."))
 def test_no_energy_harvested_while_standing_still_at_the_start():
     # Only one stop, at the start: its energy is the total minus the moving-time energy.
     cycle = DrivingCycle("start_stop", [0.0, 3.0, 7.0, 30.0], [0.0, 0.0, 12.0, 12.0])

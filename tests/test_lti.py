@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.integrate
+import scipy.linalg
 import scipy.signal
 
 from regensus.errors import InputError
@@ -439,3 +440,22 @@ def test_stream_and_option_errors(chain):
         with pytest.raises(InputError) as excinfo:
             call()
         assert fragment in _one_line(excinfo), fragment
+
+
+def test_reachable_basis_of_two_identical_subsystems_driven_alike():
+    from regensus.lti import reachable_basis
+
+    # Two identical damped oscillators with a stiff first-order lag each, one shared input.
+    one = np.array([[0.0, 1.0, 0.0], [-400.0, -2.0, 1.0], [0.0, 0.0, -2e5]])
+    A = scipy.linalg.block_diag(one, one)
+    b = np.array([[0.0], [0.0], [2e5]])
+    B = np.vstack([b, b])
+    U = reachable_basis(A, B)
+    assert U.shape == (6, 3)
+    # Invariant and holding B; the symmetric direction [v, v] is reached, [v, -v] is not.
+    assert np.allclose(A @ U, U @ (U.T @ A @ U), atol=1e-9 * np.linalg.norm(A))
+    assert np.allclose(U @ (U.T @ B), B)
+    antisymmetric = np.concatenate([np.eye(3), -np.eye(3)])
+    assert np.allclose(U.T @ antisymmetric, 0.0, atol=1e-10)
+    # Driving the two subsystems separately reaches everything: no reduction.
+    assert reachable_basis(A, np.hstack([np.vstack([b, 0 * b]), np.vstack([0 * b, b])])) is None

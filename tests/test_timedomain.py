@@ -525,3 +525,65 @@ def test_run_rejects_bad_initial_state_and_inputs(half_sim):
 def test_simulator_rejects_bad_step(models, step):
     with pytest.raises(InputError, match="step"):
         TimeDomainSimulator(models["quarter"], step)
+
+
+# --------------------------------------------------------------------------------------------
+# Identical wheel inputs: the reduced (reachable-subspace) simulation equals the full one
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("x0", [None, "equilibrium"])
+def test_reduced_simulation_equals_full_state_simulation(x0):
+    from regensus.roads import RoadSpectrum, generate_road
+
+    model = build_model("full")
+    road = generate_road(RoadSpectrum.from_class("C"), 80.0, 0.05, rng=7)
+    time_s = 1e-3 * np.arange(3001)
+    inputs = wheel_inputs(model, road, 15.0, time_s)
+    # One track: left and right wheels share their inputs, so the reduction applies.
+    reduced = TimeDomainSimulator(model, 1e-3, reduce=True)
+    plain = TimeDomainSimulator(model, 1e-3, reduce=False)
+    a = reduced.run(inputs, x0=x0, averaging_start_s=1.0)
+    b = plain.run(inputs, x0=x0, averaging_start_s=1.0)
+    assert reduced._reduced, "the reduced system was not used"
+    (entry,) = reduced._reduced.values()
+    assert entry is not None and entry[2].shape == (18, 10)  # heave, pitch, 2 wheels, 2 coils
+    for name, series in b.series.items():
+        # Roll is zero by symmetry: judge its rounding noise on the pitch scale.
+        reference = b.series["pitch_acceleration_rad_per_s2"] if name.startswith("roll") else series
+        scale = max(np.max(np.abs(reference)), 1e-300)
+        assert np.max(np.abs(a.series[name] - series)) <= 1e-9 * scale, name
+    for c in model.corner_names:
+        assert a.mean_power_per_rsa_w[c] == pytest.approx(b.mean_power_per_rsa_w[c], rel=1e-9)
+    for key, value in b.energy.to_dict().items():
+        if key != "relative_imbalance":
+            assert a.energy.to_dict()[key] == pytest.approx(value, rel=1e-9, abs=1e-12)
+    assert a.energy.relative_imbalance < 1e-9
+    np.testing.assert_allclose(a.final_state, b.final_state, rtol=0, atol=1e-9 * np.abs(b.final_state).max())
+
+
+def test_two_track_inputs_are_not_reduced():
+    from regensus.roads import RoadSpectrum, generate_road
+
+    model = build_model("full")
+    road = generate_road(RoadSpectrum.from_class("C"), 60.0, 0.05, rng=7, n_tracks=2, track_width_m=1.4)
+    inputs = wheel_inputs(model, road, 15.0, 1e-3 * np.arange(1001))
+    sim = TimeDomainSimulator(model, 1e-3)
+    sim.run(inputs)
+    assert sim._reduced == {}
+
+
+def test_static_equilibrium_is_at_rest():
+    model = build_model("half")
+    sim = TimeDomainSimulator(model, 1e-3)
+    u0 = np.array([0.02, -0.01, 0.0, 0.0])
+    x0 = sim.static_equilibrium(u0)
+    ss = model.state_space
+    assert np.allclose(ss.A @ x0 + ss.B @ u0, 0.0, atol=1e-12)
+    # Wheels sit on the road heights deflected by nothing dynamic: zero rates and currents.
+    assert np.allclose(x0[model.velocity_slice], 0.0) and np.allclose(x0[model.current_slice], 0.0)
+    # A constant road from equilibrium: nothing moves, nothing is harvested.
+    u = np.tile(u0, (500, 1))
+    run = sim.run(u, x0="equilibrium")
+    assert abs(run.energy.harvested_j) < 1e-15
+    assert np.allclose(run.final_state, x0, rtol=0, atol=1e-11)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError
-from .lti import LTISimulator
+from .lti import LTISimulator, reachable_basis
 from .models import SuspensionModel
 from .wheel_inputs import WheelInputs
 
@@ -134,12 +134,76 @@ class TimeDomainSimulator:
         Propagation method of :class:`regensus.lti.LTISimulator`.
     """
 
-    def __init__(self, model: SuspensionModel, step_s: float, method: str = "auto") -> None:
+    def __init__(self, model: SuspensionModel, step_s: float, method: str = "auto",
+                 reduce: bool = True) -> None:
         self.model = model
         ss = model.state_space
         self.state_space = ss
+        self._method = method
+        self._reduce = reduce
         self._lti = LTISimulator(ss.A, ss.B, ss.C, ss.D, step_s, method=method)
         self._forms, self._stored = self._quadratic_forms()
+        self._reduced: dict = {}
+
+    def static_equilibrium(self, u0) -> np.ndarray:
+        """State at rest under constant road heights: x = -A^-1 B u0 (with zero rates).
+
+        Starting a run here (``x0="equilibrium"``) means the vehicle stands on the road it
+        starts on, instead of being dropped onto it at t = 0.
+        """
+        u0 = np.asarray(u0, dtype=float).copy()
+        nc = self.model.n_corners
+        if u0.shape != (2 * nc,):
+            raise InputError(f"u0 of shape {u0.shape}: needs {2 * nc} values [road, road rate]")
+        u0[nc:] = 0.0
+        ss = self.state_space
+        return -np.linalg.solve(ss.A, ss.B @ u0)
+
+    def _identical_wheels(self, u: np.ndarray) -> tuple:
+        """Groups of corners whose inputs (displacement and rate) are identical."""
+        nc = self.model.n_corners
+        groups: list[list[int]] = []
+        for i in range(nc):
+            for group in groups:
+                j = group[0]
+                if np.array_equal(u[:, i], u[:, j]) and np.array_equal(u[:, nc + i], u[:, nc + j]):
+                    group.append(i)
+                    break
+            else:
+                groups.append([i])
+        return tuple(tuple(g) for g in groups)
+
+    def _reduced_system(self, groups: tuple):
+        """Simulator of the states reachable when the grouped wheels share their inputs.
+
+        With identical inputs under some wheels (e.g. left = right on a one-track road) the
+        inputs are merged (u = P u_g) and only the subspace ``x = U x_r`` they can reach
+        from rest is simulated (:func:`regensus.lti.reachable_basis`); every quadratic form
+        is mapped onto ``[x_r; u_g; d_g]``. None when nothing is gained.
+        """
+        if groups in self._reduced:
+            return self._reduced[groups]
+        nc, ns = self.model.n_corners, self.model.n_states
+        ng = len(groups)
+        P = np.zeros((nc, ng))
+        for g, members in enumerate(groups):
+            P[list(members), g] = 1.0
+        Pu = np.kron(np.eye(2), P)
+        ss = self.state_space
+        B, D = ss.B @ Pu, ss.D @ Pu
+        U = reachable_basis(ss.A, B)
+        if U is None:
+            self._reduced[groups] = None
+            return None
+        lti = LTISimulator(U.T @ ss.A @ U, U.T @ B, ss.C @ U, D, self.step_s, method=self._method)
+        r = U.shape[1]
+        M = np.zeros((ns + 4 * nc, r + 4 * ng))
+        M[:ns, :r] = U
+        M[ns:ns + 2 * nc, r:r + 2 * ng] = Pu
+        M[ns + 2 * nc:, r + 2 * ng:] = Pu
+        forms = {name: M.T @ Q @ M for name, Q in self._forms.items()}
+        self._reduced[groups] = (lti, forms, U, np.concatenate([np.asarray(g) for g in groups]), ng)
+        return self._reduced[groups]
 
     @property
     def step_s(self) -> float:
@@ -200,8 +264,9 @@ class TimeDomainSimulator:
         inputs : WheelInputs or array_like (N, 2 n_corners)
             Wheel inputs from :func:`regensus.wheel_inputs.wheel_inputs`, or the stacked
             model input ``[y, y']`` sampled at this simulator's step.
-        x0 : array_like, optional
-            Initial state (default at rest).
+        x0 : array_like or "equilibrium", optional
+            Initial state (default at rest, all zero); ``"equilibrium"`` is the static
+            equilibrium on the first input sample's road heights.
         averaging_start_s : float
             Mean powers are taken from this time (snapped to a sample) to the end, e.g.
             after a transient; the energy account always covers the whole run.
@@ -243,9 +308,32 @@ class TimeDomainSimulator:
                 raise InputError(f"harvest window ({start_s!r}, {stop_s!r}) s: must lie inside "
                                  f"the run [0, {duration:g}] s and have positive length")
             extra.append((a, b))
-        result = self._lti.simulate(u, x0, quadratic_forms=self._forms,
-                                    integrate_from_index=start_index, windows=[(0, None)] + extra,
-                                    keep_outputs=keep_series, **kwargs)
+        if isinstance(x0, str):
+            if x0 != "equilibrium":
+                raise InputError(f"x0 = {x0!r}: must be a state vector, None (at rest) or "
+                                 f"'equilibrium'")
+            x0 = self.static_equilibrium(u[0])
+        solver, forms, u_solver, lift = self._lti, self._forms, u, None
+        if self._reduce and self.model.n_corners > 1:
+            groups = self._identical_wheels(u)
+            if len(groups) < self.model.n_corners:
+                reduced = self._reduced_system(groups)
+                if reduced is not None:
+                    U = reduced[2]
+                    x0_reduced = None
+                    if x0 is not None:
+                        x0 = np.asarray(x0, dtype=float)
+                        x0_reduced = U.T @ x0
+                        if np.linalg.norm(x0 - U @ x0_reduced) > 1e-9 * max(np.linalg.norm(x0), 1e-300):
+                            reduced = None  # the initial state leaves the reachable subspace
+                if reduced is not None:
+                    solver, forms, lift, _, _ = reduced
+                    x0 = x0_reduced
+                    first = [g[0] for g in groups]
+                    u_solver = u[:, first + [self.model.n_corners + i for i in first]]
+        result = solver.simulate(u_solver, x0, quadratic_forms=forms,
+                                 integrate_from_index=start_index, windows=[(0, None)] + extra,
+                                 keep_outputs=keep_series, **kwargs)
         whole = result.windows[0]
         energy = EnergyAccount(
             road_work_j=whole.integrals["road_work"],
@@ -284,7 +372,7 @@ class TimeDomainSimulator:
             averaging_start_s=t0 + result.interval.start_s,
             averaging_stop_s=t0 + result.interval.stop_s,
             energy=energy,
-            final_state=result.final_state,
+            final_state=result.final_state if lift is None else lift @ result.final_state,
             window_harvested_j=tuple(
                 sum(w.integrals[f"harvested_{c}"] for c in self.model.corner_names)
                 for w in result.windows[1:]),

@@ -237,7 +237,9 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
             evaluated = {}  # each wheel position once per road and cycle, shared by the models
             for j, (model, sim) in enumerate(zip(model_objs, simulators)):
                 inputs = samplers[name].inputs(model, road, evaluated)
-                run = sim.run(inputs, keep_series=False, harvest_windows_s=stop_windows[name])
+                # Standing on the road at t = 0, not dropped onto it.
+                run = sim.run(inputs, x0="equilibrium", keep_series=False,
+                              harvest_windows_s=stop_windows[name])
                 out[i, j, 0] = run.energy.harvested_j
                 out[i, j, 1] = sum(run.window_harvested_j)
         return out

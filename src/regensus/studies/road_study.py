@@ -66,6 +66,7 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
     """
     params = parameters if parameters is not None else ParameterSet()
     spectrum = RoadSpectrum.from_class(road_class, **dict(band or {}))
+    c = check_confidence(confidence)
     v = float(speed_m_per_s)
     if not math.isfinite(v) or v < 0:
         raise InputError(f"speed = {speed_m_per_s!r} m/s: must be finite and >= 0")
@@ -76,7 +77,6 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
     if realizations == 0:
         return RoadStudy(spectrum_letter(road_class), v, n_tracks, results, 0, None, None, None, None)
     n = check_realizations(realizations)
-    c = check_confidence(confidence)
     if not math.isfinite(duration_s) or duration_s <= 0:
         raise InputError(f"duration = {duration_s!r} s: must be finite and > 0")
     if v == 0:
@@ -98,7 +98,8 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
                              rng=np.random.default_rng(seq), n_tracks=n_tracks,
                              track_width_m=params.vehicle.track_width_m)
         evaluated = {}
-        return np.array([sim.run(sampler.inputs(m, road, evaluated), averaging_start_s=n_settle * step_s,
+        return np.array([sim.run(sampler.inputs(m, road, evaluated), x0="equilibrium",
+                                 averaging_start_s=n_settle * step_s,
                                  keep_series=False).mean_total_power_w
                          for m, sim in zip(model_objs, simulators)])
 
