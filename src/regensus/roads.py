@@ -642,19 +642,48 @@ class HermiteWeights:
         slope = (6.0 * t2 - 6.0 * t, 3.0 * t2 - 4.0 * t + 1.0, 3.0 * t2 - 2.0 * t)
         return cls(h, int(n_points), i, elevation, slope)
 
-    def apply(self, elevation_row: np.ndarray, slope_row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Elevation [m] and slope [-] of one track's grid values at the positions."""
+    def apply(self, elevation_row: np.ndarray, slope_row: np.ndarray, out_elevation=None,
+              out_slope=None, work: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation [m] and slope [-] of one track's grid values at the positions.
+
+        `out_elevation`, `out_slope` (arrays of the positions' length) receive the results
+        and `work` (a dict) keeps scratch arrays between calls, so repeated calls allocate
+        nothing; the numbers are the same either way.
+        """
         if elevation_row.shape[-1] < self.n_points:
             raise InputError(f"road profile of {elevation_row.shape[-1]} points is shorter than "
                              f"the {self.n_points} points these weights were made for")
         h = self.spacing_m
-        i = self.index
-        z0, z1 = elevation_row[i], elevation_row[i + 1]
-        m0, m1 = slope_row[i] * h, slope_row[i + 1] * h
+        n = self.index.shape
+        work = {} if work is None else work
+
+        def scratch(name):
+            array = work.get(name)
+            if array is None or array.shape != n:
+                array = work[name] = np.empty(n)
+            return array
+
+        z0 = np.take(elevation_row, self.index, out=scratch("z0"))
+        z1 = np.take(elevation_row, self.index + 1, out=scratch("z1"))
+        m0 = np.take(slope_row, self.index, out=scratch("m0"))
+        m0 *= h
+        m1 = np.take(slope_row, self.index + 1, out=scratch("m1"))
+        m1 *= h
+        tmp = scratch("tmp")
         a0, a1, a2, a3 = self.elevation_basis
         b0, b1, b2 = self.slope_basis
-        elevation = a0 * z0 + a1 * m0 + a2 * z1 + a3 * m1
-        slope = (b0 * (z0 - z1) + b1 * m0 + b2 * m1) / h
+        elevation = np.empty(n) if out_elevation is None else out_elevation
+        np.multiply(a0, z0, out=elevation)
+        for basis, values in ((a1, m0), (a2, z1), (a3, m1)):
+            np.multiply(basis, values, out=tmp)
+            elevation += tmp
+        slope = np.empty(n) if out_slope is None else out_slope
+        np.subtract(z0, z1, out=tmp)
+        np.multiply(b0, tmp, out=slope)
+        for basis, values in ((b1, m0), (b2, m1)):
+            np.multiply(basis, values, out=tmp)
+            slope += tmp
+        slope /= h
         return elevation, slope
 
 

@@ -286,9 +286,11 @@ class TimeDomainSimulator:
                                  f"{self.model.name} model has {self.model.corner_names}")
             u = inputs.stacked
             t0 = float(inputs.time_s[0])
+            known_groups = inputs.identical_groups
         else:
             u = np.asarray(inputs, dtype=float)
             t0 = 0.0
+            known_groups = None
         if u.ndim != 2 or u.shape[1] != 2 * self.model.n_corners:
             raise InputError(f"inputs of shape {u.shape}: the {self.model.name} model needs "
                              f"(N, {2 * self.model.n_corners}) samples of [road, road rate]")
@@ -315,7 +317,7 @@ class TimeDomainSimulator:
             x0 = self.static_equilibrium(u[0])
         solver, forms, u_solver, lift = self._lti, self._forms, u, None
         if self._reduce and self.model.n_corners > 1:
-            groups = self._identical_wheels(u)
+            groups = known_groups if known_groups is not None else self._identical_wheels(u)
             if len(groups) < self.model.n_corners:
                 reduced = self._reduced_system(groups)
                 if reduced is not None:

@@ -201,9 +201,25 @@ class WheelInputs:
     speed_m_per_s: np.ndarray
     corner_names: tuple
 
+    #: Groups of corners known to share identical inputs (same track and position), or
+    #: None when not known; lets the simulator merge them without comparing arrays.
+    identical_groups: tuple | None = None
+
+    @classmethod
+    def allocate(cls, n_samples: int, n_corners: int) -> np.ndarray:
+        """One (N, 2 n_corners) buffer whose halves become displacement and rate (views).
+
+        Column-major, so each wheel's series is written and read contiguously.
+        """
+        return np.empty((n_samples, 2 * n_corners), order="F")
+
     @property
     def stacked(self) -> np.ndarray:
         """The model input u = [y, y'] per sample, shape (N, 2 n_corners)."""
+        base = self.displacement_m.base
+        if (base is not None and base is self.rate_m_per_s.base
+                and base.shape == (self.displacement_m.shape[0], 2 * self.displacement_m.shape[1])):
+            return base  # the buffer from allocate(), no copy
         return np.hstack([self.displacement_m, self.rate_m_per_s])
 
 
@@ -266,8 +282,8 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
     if check_step:
         _check_step(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
     nc = model.n_corners
-    y = np.empty((t.size, nc))
-    rate = np.empty((t.size, nc))
+    buffer = WheelInputs.allocate(t.size, nc)
+    y, rate = buffer[:, :nc], buffer[:, nc:]
     cache = {}
     for i, corner in enumerate(model.corners):
         key = (corner.behind_front_axle_m, corner.track if getattr(road, "n_tracks", 1) > 1 else 0)
@@ -275,7 +291,17 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
             z, slope = road.evaluate(front - corner.behind_front_axle_m, key[1])
             cache[key] = (np.asarray(z, dtype=float), np.asarray(slope, dtype=float) * v)
         y[:, i], rate[:, i] = cache[key]
-    return WheelInputs(t, step, y, rate, front, v, model.corner_names)
+    return WheelInputs(t, step, y, rate, front, v, model.corner_names,
+                       _groups(model, getattr(road, "n_tracks", 1)))
+
+
+def _groups(model: SuspensionModel, n_tracks: int) -> tuple:
+    """Corners that see the same road point at all times (same position and track)."""
+    groups: dict = {}
+    for i, corner in enumerate(model.corners):
+        key = (corner.behind_front_axle_m, corner.track if n_tracks > 1 else 0)
+        groups.setdefault(key, []).append(i)
+    return tuple(tuple(g) for g in groups.values())
 
 
 @dataclass(frozen=True)
@@ -353,6 +379,8 @@ class DriveSampler:
                              f"front axle reaches {self.front_axle_position_m[-1]:g} m")
         self._weights_type = HermiteWeights
         self._weights: dict[float, object] = {}
+        self._buffers: dict = {}
+        self._work: dict = {}
 
     def _weights_for(self, behind_m: float):
         if behind_m not in self._weights:
@@ -363,26 +391,40 @@ class DriveSampler:
             self._weights[behind_m] = self._weights_type.at(position, self.spacing_m, self.n_points)
         return self._weights[behind_m]
 
-    def inputs(self, model: SuspensionModel, road, cache: dict | None = None) -> WheelInputs:
+    def inputs(self, model: SuspensionModel, road, cache: dict | None = None,
+               reuse_buffers: bool = False) -> WheelInputs:
         """Wheel inputs of `model` on `road` (a profile on this sampler's grid).
 
         Pass the same `cache` dict for several models on the same road to evaluate each
-        wheel position only once.
+        wheel position only once. With `reuse_buffers` the returned arrays live in buffers
+        this sampler overwrites on its next call for the same model (a Monte Carlo loop
+        consumes them at once; fresh large arrays cost page faults every realization).
         """
         if abs(road.spacing_m - self.spacing_m) > 1e-12 * self.spacing_m or road.n_points < self.n_points:
             raise InputError(f"road grid ({road.spacing_m:g} m x {road.n_points}) differs from the "
                              f"sampler's ({self.spacing_m:g} m x {self.n_points})")
         nc = model.n_corners
-        y = np.empty((self.time_s.size, nc))
-        rate = np.empty((self.time_s.size, nc))
+        if reuse_buffers:
+            key = (model.name, nc)
+            if key not in self._buffers:
+                self._buffers[key] = WheelInputs.allocate(self.time_s.size, nc)
+            buffer = self._buffers[key]
+        else:
+            buffer = WheelInputs.allocate(self.time_s.size, nc)
+        y, rate = buffer[:, :nc], buffer[:, nc:]
         cache = {} if cache is None else cache
         for i, corner in enumerate(model.corners):
             row = corner.track if road.n_tracks == 2 else 0
             key = (corner.behind_front_axle_m, row)
-            if key not in cache:
-                z, slope = self._weights_for(corner.behind_front_axle_m).apply(
-                    road.elevation_m[row], road.slope[row])
-                cache[key] = (z, slope * self.speed_m_per_s)
-            y[:, i], rate[:, i] = cache[key]
+            if key in cache:
+                z, r = cache[key]
+                y[:, i] = z
+                rate[:, i] = r
+                continue
+            self._weights_for(corner.behind_front_axle_m).apply(
+                road.elevation_m[row], road.slope[row], out_elevation=y[:, i],
+                out_slope=rate[:, i], work=self._work)
+            rate[:, i] *= self.speed_m_per_s
+            cache[key] = (y[:, i], rate[:, i])
         return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
-                           self.speed_m_per_s, model.corner_names)
+                           self.speed_m_per_s, model.corner_names, _groups(model, road.n_tracks))

@@ -236,7 +236,7 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
         for i, name in enumerate(cycle_names):
             evaluated = {}  # each wheel position once per road and cycle, shared by the models
             for j, (model, sim) in enumerate(zip(model_objs, simulators)):
-                inputs = samplers[name].inputs(model, road, evaluated)
+                inputs = samplers[name].inputs(model, road, evaluated, reuse_buffers=True)
                 # Standing on the road at t = 0, not dropped onto it.
                 run = sim.run(inputs, x0="equilibrium", keep_series=False,
                               harvest_windows_s=stop_windows[name])

@@ -98,7 +98,7 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
                              rng=np.random.default_rng(seq), n_tracks=n_tracks,
                              track_width_m=params.vehicle.track_width_m)
         evaluated = {}
-        return np.array([sim.run(sampler.inputs(m, road, evaluated), x0="equilibrium",
+        return np.array([sim.run(sampler.inputs(m, road, evaluated, reuse_buffers=True), x0="equilibrium",
                                  averaging_start_s=n_settle * step_s,
                                  keep_series=False).mean_total_power_w
                          for m, sim in zip(model_objs, simulators)])
