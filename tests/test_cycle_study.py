@@ -140,9 +140,10 @@ def test_realization_reproduced_independently(stop_go, stop_go_csv, model_name, 
     seq = realization_seeds(SEED, N)[r]
     road = generate_road(RoadSpectrum.from_class("A"), cycle.distance_m + wheelbase + 5.0, 0.05,
                          rng=np.random.default_rng(seq))
-    time_s = 1e-3 * np.arange(46001)
+    step = stop_go.step_s
+    time_s = step * np.arange(int(round(46.0 / step)) + 1)
     inputs = wheel_inputs(model, road, cycle, time_s, start_m=wheelbase)
-    run = TimeDomainSimulator(model, 1e-3).run(inputs, x0="equilibrium", keep_series=False,
+    run = TimeDomainSimulator(model, step).run(inputs, x0="equilibrium", keep_series=False,
                                                harvest_windows_s=STOP_GO_STOPS_S)
     case = stop_go[("A", "stopgo", model_name)]
     assert case.realizations_w[r] * 46.0 == pytest.approx(run.energy.harvested_j, rel=1e-9)

@@ -106,24 +106,28 @@ def register(cli) -> None:
                   help="Road realizations (>= 2).")
     @click.option("--seed", type=int, default=1, show_default=True)
     @click.option("--confidence", type=float, default=0.99, show_default=True)
+    @click.option("--step", "step_s", type=float, default=None,
+                  help="Simulation step [s] (default 1.25e-3).")
     @click.option("--quiet", is_flag=True, help="No progress bar.")
     @common_options
     def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realizations, seed,
-              confidence, quiet):
+              confidence, step_s, quiet):
         """Drive the models along a driving cycle over N road realizations: cycle-averaged
         harvested power with its confidence interval."""
-        from .studies.cycle_study import run_cycle_study
+        from .studies.cycle_study import DEFAULT_CYCLE_STEP_S, run_cycle_study
 
         bar = ProgressBar(realizations, "road realizations", enabled=not (quiet or ctx.as_json))
         study = run_cycle_study(_models(model_name), [cycle_name], [road_class], realizations, seed,
-                                confidence, ctx.parameters, n_tracks=tracks,
-                                band=_band(n_min, n_max), progress=bar.update)
+                                confidence, ctx.parameters,
+                                step_s=DEFAULT_CYCLE_STEP_S if step_s is None else step_s,
+                                n_tracks=tracks, band=_band(n_min, n_max), progress=bar.update)
         bar.close()
         (name,) = study.cycle_names
         letter = study.road_classes[0]
         cyc = study.cycles[name]
         data = {"cycle": name, "road_class": letter, "realizations": study.realizations,
                 "seed": seed, "confidence": study.confidence, "tracks": tracks,
+                "step_s": study.step_s,
                 "duration_s": cyc.duration_s, "moving_time_s": cyc.moving_time_s,
                 "distance_m": cyc.distance_m}
         lines = [f"{name} ({cyc.duration_s:g} s, {cyc.distance_m / 1000:.2f} km) on ISO 8608 class "

@@ -38,10 +38,16 @@ from ..timedomain import TimeDomainSimulator
 from ..wheel_inputs import DriveSampler
 from .sine_study import VEHICLE_SCALE
 
-__all__ = ["CycleCase", "CycleStudy", "run_cycle_study", "quasi_stationary_power_w",
+__all__ = ["DEFAULT_CYCLE_STEP_S", "CycleCase", "CycleStudy", "run_cycle_study", "quasi_stationary_power_w",
            "PAPER_CYCLES", "PAPER_CLASSES"]
 
 PAPER_CYCLES = ("NEDC", "HWFET", "FTP-75")
+
+#: Default simulation step of cycle runs [s] (800 Hz). The first-order-hold input makes the
+#: mean power converge as h^2: on FTP-75 and NEDC it is 0.06 % below the h -> 0 limit at
+#: 1.25 ms and 0.04 % at 1 ms (docs/performance.md), far inside the Monte Carlo interval,
+#: and every wheel still gets >= 8 samples per period of the road content up to 120 km/h.
+DEFAULT_CYCLE_STEP_S = 1.25e-3
 PAPER_CLASSES = ("A", "C", "E")
 
 
@@ -148,7 +154,7 @@ def _class_letter(letter: str) -> str:
 
 def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_CLASSES,
                     realizations: int = 100, seed: int = 1, confidence: float = 0.99,
-                    parameters: ParameterSet | None = None, step_s: float = 1e-3,
+                    parameters: ParameterSet | None = None, step_s: float = DEFAULT_CYCLE_STEP_S,
                     spacing_m: float = 0.05, n_tracks: int = 1, band: dict | None = None,
                     workers: int | None = None, progress=None) -> CycleStudy:
     """Drive every model over every cycle on N road realizations of each class.
@@ -168,7 +174,7 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
         Level of the Student-t interval of the mean, in (0, 1).
     parameters : ParameterSet, optional
     step_s : float
-        Simulation step [s] (default 1 ms).
+        Simulation step [s] (default :data:`DEFAULT_CYCLE_STEP_S`, 1.25 ms).
     spacing_m : float
         Road grid spacing [m].
     n_tracks : {1, 2}
