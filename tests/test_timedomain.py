@@ -587,3 +587,57 @@ def test_static_equilibrium_is_at_rest():
     run = sim.run(u, x0="equilibrium")
     assert abs(run.energy.harvested_j) < 1e-15
     assert np.allclose(run.final_state, x0, rtol=0, atol=1e-11)
+
+
+# --------------------------------------------------------------------------------------------
+# Streaming drives: inputs made chunk by chunk, memory independent of the drive's length
+# --------------------------------------------------------------------------------------------
+
+
+def test_streamed_drive_equals_array_run():
+    from regensus.cycles import load_cycle
+    from regensus.roads import RoadSpectrum, generate_road
+
+    model = build_model("full")
+    cycle = load_cycle("NEDC")
+    road = generate_road(RoadSpectrum.from_class("C"), 3000.0, 0.05, rng=3)
+    sim = TimeDomainSimulator(model, 1e-3)
+    duration = 200.0
+    time_s = 1e-3 * np.arange(int(round(duration / 1e-3)) + 1)
+    a = sim.run(wheel_inputs(model, road, cycle, time_s), x0="equilibrium", keep_series=True)
+    b = sim.run_drive(road, cycle, duration, x0="equilibrium", keep_series=True, chunk_size=7000)
+    for c in model.corner_names:
+        assert b.mean_power_per_rsa_w[c] == pytest.approx(a.mean_power_per_rsa_w[c], rel=1e-12)
+    assert b.energy.harvested_j == pytest.approx(a.energy.harvested_j, rel=1e-12)
+    np.testing.assert_allclose(b.series["stroke_FR_m"], a.series["stroke_FR_m"], rtol=0, atol=1e-15)
+    assert b.energy.relative_imbalance < 1e-9
+
+
+def test_streamed_drive_memory_does_not_grow_with_length():
+    import tracemalloc
+
+    from regensus.roads import RoadSpectrum, generate_road
+
+    model = build_model("quarter")
+    road = generate_road(RoadSpectrum.from_class("C"), 73000.0, 0.05, rng=5)
+    sim = TimeDomainSimulator(model, 1e-3)
+    peaks = []
+    for duration in (900.0, 3600.0):  # up to one hour at 1 kHz
+        tracemalloc.start()
+        run = sim.run_drive(road, 20.0, duration)
+        peaks.append(tracemalloc.get_traced_memory()[1])
+        tracemalloc.stop()
+        assert run.series == {} and run.time_s is None
+    # Four times the drive, (almost) the same peak; far below one dense input array.
+    assert peaks[1] < 1.25 * peaks[0]
+    dense_input_bytes = 3_600_001 * 2 * model.n_corners * 8
+    assert peaks[1] < 0.2 * dense_input_bytes
+
+
+def test_streamed_drive_checks_the_road_length_first():
+    from regensus.roads import RoadSpectrum, generate_road
+
+    model = build_model("half")
+    road = generate_road(RoadSpectrum.from_class("A"), 100.0, 0.05, rng=1)
+    with pytest.raises(InputError, match="shorter than the distance driven"):
+        TimeDomainSimulator(model, 1e-3).run_drive(road, 20.0, 10.0)

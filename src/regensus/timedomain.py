@@ -294,7 +294,52 @@ class TimeDomainSimulator:
         if u.ndim != 2 or u.shape[1] != 2 * self.model.n_corners:
             raise InputError(f"inputs of shape {u.shape}: the {self.model.name} model needs "
                              f"(N, {2 * self.model.n_corners}) samples of [road, road rate]")
-        n_samples = u.shape[0]
+        if known_groups is None and self._reduce and self.model.n_corners > 1:
+            known_groups = self._identical_wheels(u)
+        return self._simulate(u, u.shape[0], t0, known_groups, x0, averaging_start_s, keep_series,
+                              chunk_size, harvest_windows_s)
+
+    def run_drive(self, road, speed, duration_s: float, x0=None, start_m: float | None = None,
+                  averaging_start_s: float = 0.0, keep_series: bool = False,
+                  chunk_size: int | None = None, harvest_windows_s=()) -> TimeDomainResult:
+        """Drive along `road` at `speed` for `duration_s`, generating wheel inputs as it goes.
+
+        The wheel inputs are made chunk by chunk through the same road-to-wheel path as
+        :func:`regensus.wheel_inputs.wheel_inputs` (same numbers), so with
+        ``keep_series=False`` (the default here) memory does not grow with the length of
+        the drive: an hour at 1 kHz needs no more than a minute.
+
+        Parameters
+        ----------
+        road : Road
+        speed : float or SpeedProfile
+        duration_s : float
+            Drive length [s]; samples at ``k * step_s`` up to it.
+        x0, averaging_start_s, keep_series, chunk_size, harvest_windows_s
+            As in :meth:`run`.
+        start_m : float, optional
+            Road position of the front axle at t = 0 (default: rear axle at the road origin).
+        """
+        from .lti import DEFAULT_CHUNK_SIZE
+        from .wheel_inputs import _groups, drive_sampler_function
+
+        if not np.isfinite(duration_s) or duration_s <= self.step_s:
+            raise InputError(f"duration = {duration_s!r} s: must be finite and longer than one "
+                             f"step ({self.step_s:g} s)")
+        n_samples = int(np.floor(duration_s / self.step_s + 1e-9)) + 1
+        source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
+        groups = _groups(self.model, getattr(road, "n_tracks", 1)) if self._reduce else None
+        return self._simulate(source, n_samples, 0.0, groups, x0, averaging_start_s, keep_series,
+                              chunk_size or DEFAULT_CHUNK_SIZE, harvest_windows_s)
+
+    def _simulate(self, u, n_samples, t0, known_groups, x0, averaging_start_s, keep_series,
+                  chunk_size, harvest_windows_s) -> TimeDomainResult:
+        """Shared core of :meth:`run` (array input) and :meth:`run_drive` (callable input)."""
+        streamed = callable(u)
+
+        def first_sample():
+            return u(0, 1)[0] if streamed else u[0]
+
         duration = (n_samples - 1) * self.step_s
         if not np.isfinite(averaging_start_s) or not 0 <= averaging_start_s < duration:
             raise InputError(f"averaging_start_s = {float(averaging_start_s)!r}: must lie in "
@@ -314,10 +359,10 @@ class TimeDomainSimulator:
             if x0 != "equilibrium":
                 raise InputError(f"x0 = {x0!r}: must be a state vector, None (at rest) or "
                                  f"'equilibrium'")
-            x0 = self.static_equilibrium(u[0])
+            x0 = self.static_equilibrium(first_sample())
         solver, forms, u_solver, lift = self._lti, self._forms, u, None
-        if self._reduce and self.model.n_corners > 1:
-            groups = known_groups if known_groups is not None else self._identical_wheels(u)
+        if self._reduce and self.model.n_corners > 1 and known_groups is not None:
+            groups = known_groups
             if len(groups) < self.model.n_corners:
                 reduced = self._reduced_system(groups)
                 if reduced is not None:
@@ -332,7 +377,11 @@ class TimeDomainSimulator:
                     solver, forms, lift, _, _ = reduced
                     x0 = x0_reduced
                     first = [g[0] for g in groups]
-                    u_solver = u[:, first + [self.model.n_corners + i for i in first]]
+                    columns = first + [self.model.n_corners + i for i in first]
+                    u_solver = ((lambda a, b: u(a, b)[:, columns]) if streamed
+                                else u[:, columns])
+        if streamed:
+            kwargs["n_samples"] = n_samples
         result = solver.simulate(u_solver, x0, quadratic_forms=forms,
                                  integrate_from_index=start_index, windows=[(0, None)] + extra,
                                  keep_outputs=keep_series, **kwargs)

@@ -31,6 +31,7 @@ __all__ = [
     "HarmonicWheelInputs",
     "harmonic_wheel_inputs",
     "DriveSampler",
+    "drive_sampler_function",
 ]
 
 
@@ -242,7 +243,7 @@ def _check_step(model: SuspensionModel, step_s: float, road_hz: float) -> None:
 
 
 def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | None = None,
-                 check_step: bool = True) -> WheelInputs:
+                 check_step: bool = True, origin_s: float | None = None) -> WheelInputs:
     """Sample each wheel's road input along a drive.
 
     Parameters
@@ -260,6 +261,9 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
         behind the front axle (the rear axle starts at the road origin).
     check_step : bool
         Reject a step too coarse for the road content or the fastest mechanical mode.
+    origin_s : float, optional
+        The time at which the front axle is at `start_m` (default the first sample; a
+        chunk of a longer drive passes the drive's start).
     """
     t, step = check_time_grid(time_s)
     profile = as_speed_profile(speed)
@@ -270,7 +274,8 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
     v = np.asarray(profile.speed_at(t), dtype=float)
     if np.any(v < 0) or not np.all(np.isfinite(v)):
         raise InputError("speed: must be finite and >= 0 at every sample")
-    front = offset + travelled - float(profile.position_at(t[:1])[0])
+    origin = t[:1] if origin_s is None else np.array([float(origin_s)])
+    front = offset + travelled - float(profile.position_at(origin)[0])
     length = float(getattr(road, "length_m", math.inf))
     rear_start = front[0] - max(c.behind_front_axle_m for c in model.corners)
     if rear_start < 0:
@@ -428,3 +433,30 @@ class DriveSampler:
             cache[key] = (y[:, i], rate[:, i])
         return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
                            self.speed_m_per_s, model.corner_names, _groups(model, road.n_tracks))
+
+
+def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n_samples: int,
+                           start_m: float | None = None):
+    """``u(start, stop)``: the stacked wheel inputs of samples ``start .. stop - 1`` of a drive.
+
+    The drive starts at t = 0 with the front axle at `start_m`. The road's length is checked
+    once for the whole drive; each chunk is then evaluated by :func:`wheel_inputs` (the
+    step check on the first chunk), so a long drive is never held in memory.
+    """
+    profile = as_speed_profile(speed)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    end = np.array([0.0, step_s * (n_samples - 1)])
+    travelled = np.asarray(profile.position_at(end), dtype=float)
+    front_end = offset + travelled[1] - travelled[0]
+    length = float(getattr(road, "length_m", math.inf))
+    if front_end > length:
+        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
+                         f"axle reaches {front_end:g} m")
+
+    def u(start: int, stop: int) -> np.ndarray:
+        # wheel_inputs needs two samples for its grid check; evaluate one extra if needed.
+        t = step_s * np.arange(start, max(stop, start + 2))
+        inputs = wheel_inputs(model, road, profile, t, offset, check_step=(start == 0), origin_s=0.0)
+        return inputs.stacked[:stop - start]
+
+    return u
