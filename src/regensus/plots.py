@@ -83,6 +83,8 @@ def _per_rsa_grid(curves_by_label, frequency_hz, suptitle):
         for label, (per_rsa, style) in curves_by_label.items():
             ax.plot(frequency_hz, per_rsa[rsa], label=label, **style)
         _finish(ax, f"({tag}) {RSA_LABELS[rsa]}")
+    for ax in axes[0]:
+        ax.set_xlabel("")  # shared with the row below
     fig.suptitle(suptitle, fontsize=11)
     fig.tight_layout()
     return fig
@@ -252,7 +254,7 @@ def plot_fig17(study):
         ax.set_ylabel("total averaged harvested power [W]")
         ax.set_title(f"road class {letter}", fontsize=10)
         ax.grid(True, axis="y", alpha=0.3)
-        ax.legend(loc="best", fontsize=7)
+        ax.legend(loc="center right", fontsize=7)
     fig.suptitle(f"Mean over {study.realizations} road realizations with "
                  f"{100 * study.confidence:g} % confidence intervals (stops included)", fontsize=10)
     fig.tight_layout()
