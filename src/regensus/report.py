@@ -45,6 +45,13 @@ code{background:#f4f4f4;padding:0 .2em}
 
 _VERDICT_CLASS = {"holds": "holds", "partly": "partly", "does not hold": "fails"}
 
+#: Inline, no network: once the page has loaded, records on <body> how many images decoded
+#: (``data-images-loaded``) of how many (``data-images-total``), for tests in a headless browser.
+_IMAGE_CHECK_SCRIPT = (
+    "<script>window.addEventListener('load',function(){var im=document.images,n=0;"
+    "for(var k=0;k<im.length;k++){if(im[k].complete&&im[k].naturalWidth>0){n++;}}"
+    "document.body.dataset.imagesLoaded=n;document.body.dataset.imagesTotal=im.length;});</script>")
+
 
 def _e(text) -> str:
     return html.escape(str(text))
@@ -117,6 +124,7 @@ def render_report(parameters, figures, claims, run_info) -> str:
         parts.append(_table(["name", "value"], [[k, _fmt(v)] for k, v in p[section].items()]))
     parts.append("<p>Powers are each model's own total; figures and comparisons with the full "
                  "vehicle multiply the quarter model by 4 and the half model by 2, as the paper does.</p>")
+    parts.append(_IMAGE_CHECK_SCRIPT)
     parts.append("</body></html>\n")
     return "".join(parts)
 
