@@ -356,10 +356,6 @@ def test_report_escapes_text(report, summary):
         assert html.escape(c["claim"]) in text
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "outputs.atomic_write_bytes writes through tempfile.mkstemp, which creates files with mode "
-    "0600, and os.replace keeps that mode: every result file (figNN.*, summary.json, report.html) "
-    "is private to its owner whatever the umask, e.g. unreadable on a shared or served directory"))
 def test_result_files_follow_the_umask(tmp_path):
     old = os.umask(0o022)
     try:
@@ -449,10 +445,6 @@ def test_too_few_realizations_writes_no_file(tmp_path, n, capsys):
     assert [p for p in tmp_path.rglob("*") if p.is_file()] == []
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "cli.common_options calls ctx.output_dir() (outputs.prepare_output_dir, which mkdirs --out) "
-    "before the reproduce command runs check_realizations, so a rejected --realizations still "
-    "leaves an empty --out directory behind"))
 @pytest.mark.parametrize("n", ["1", "0", "-3"])
 def test_too_few_realizations_creates_no_directory(tmp_path, n, capsys):
     out_dir = tmp_path / "results"

@@ -17,7 +17,7 @@ import click
 import numpy as np
 
 from .errors import RegensusError
-from .outputs import prepare_output_dir, to_jsonable
+from .outputs import check_output_dir, prepare_output_dir, to_jsonable
 
 __all__ = ["cli", "main"]
 
@@ -75,7 +75,8 @@ def common_options(func):
     @functools.wraps(func)
     def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
         ctx = Context(vehicle, harvester, assignments, as_json, out)
-        ctx.output_dir()  # reject a bad --out before any work starts
+        if out is not None:
+            check_output_dir(out)  # reject a bad --out before any work, creating nothing
         return func(ctx, **kwargs)
 
     return wrapper

@@ -18,7 +18,17 @@ import numpy as np
 
 from .errors import InputError
 
+
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
+
 __all__ = [
+    "check_output_dir",
     "prepare_output_dir",
     "atomic_write_text",
     "atomic_write_bytes",
@@ -30,6 +40,31 @@ __all__ = [
 ]
 
 
+def check_output_dir(path: str | Path) -> Path:
+    """Check, without creating anything, that `path` is or can become a writable directory.
+
+    Raises
+    ------
+    InputError
+        If `path` is an existing file, or it (or the nearest existing parent it would be
+        created in) is not a writable directory.
+    """
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: exists and is not a directory")
+    probe = out
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if not probe.is_dir():
+        raise InputError(f"--out {out}: cannot be created, {probe} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        what = "directory is not writable" if probe == out else f"cannot be created in {probe}"
+        raise InputError(f"--out {out}: {what} (permission denied)")
+    return out
+
+
 def prepare_output_dir(path: str | Path) -> Path:
     """Create `path` if needed and check that files can be written there.
 
@@ -38,9 +73,7 @@ def prepare_output_dir(path: str | Path) -> Path:
     InputError
         If `path` is an existing file, cannot be created, or is not writable.
     """
-    out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
+    out = check_output_dir(path)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -60,6 +93,8 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
+        # mkstemp makes the file 0600; results get the usual mode under the umask.
+        os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, target)
     except BaseException:
         try:

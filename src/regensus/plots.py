@@ -79,10 +79,12 @@ def plot_fig7(comparison):
 
 def _per_rsa_grid(curves_by_label, frequency_hz, suptitle):
     fig, axes = plt.subplots(2, 2, figsize=(11, 7.5), sharex=True)
-    for ax, rsa, tag in zip(axes.ravel(), ("FR", "FL", "RR", "RL"), "abcd"):
+    for k, (ax, rsa, tag) in enumerate(zip(axes.ravel(), ("FR", "FL", "RR", "RL"), "abcd")):
         for label, (per_rsa, style) in curves_by_label.items():
             ax.plot(frequency_hz, per_rsa[rsa], label=label, **style)
         _finish(ax, f"({tag}) {RSA_LABELS[rsa]}")
+        if k > 0 or len(curves_by_label) == 1:
+            ax.get_legend().remove()  # one legend, in the first panel
     for ax in axes[0]:
         ax.set_xlabel("")  # shared with the row below
     fig.suptitle(suptitle, fontsize=11)
@@ -111,10 +113,14 @@ def plot_fig12(cog_comparison):
 
 def plot_fig13(cog_comparison):
     """Fig. 13: total of the full model for each COG position (FR excited)."""
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11, 4.5))
     for p, r in cog_comparison.results.items():
         ax.plot(r.frequency_hz, r.total_w_per_m2, label=COG_LABELS[p], **_COG_STYLES[p])
-    _finish(ax, "Full model, front right wheel excited: total of the four RSAs")
+        low = r.frequency_hz <= 5.0
+        zoom.plot(r.frequency_hz[low], r.total_w_per_m2[low], label=COG_LABELS[p], **_COG_STYLES[p])
+    _finish(ax, "(a) total of the four RSAs, 0 to 25 Hz")
+    _finish(zoom, "(b) the same below 5 Hz, where the COG matters")
+    fig.suptitle("Full model, front right wheel excited, COG shifted", fontsize=11)
     fig.tight_layout()
     return fig
 
@@ -134,19 +140,21 @@ def plot_cog_positions(distances_by_position, wheelbase_m, track_width_m):
         longitudinal = wheelbase_m / 2 - d["cog_to_front_axle_m"]  # + towards the front
         style = _COG_STYLES[p]
         ax.plot(lateral, longitudinal, marker="o", markersize=9, linestyle="none",
-                color=style["color"], label=f"{COG_LABELS[p]}: l_f={d['cog_to_front_axle_m']:.2f} m, "
-                                            f"l_l={d['cog_to_left_track_m']:.2f} m")
+                color=style["color"],
+                label=f"{COG_LABELS[p]}: $l_f$ = {d['cog_to_front_axle_m']:.2f} m, "
+                      f"$l_l$ = {d['cog_to_left_track_m']:.2f} m")
     ax.annotate("front", xy=(0, wheelbase_m / 2 + 0.35), ha="center")
+    ax.annotate("rear", xy=(0, -wheelbase_m / 2 - 0.5), ha="center")
     ax.text(-half_track - 0.05, 0, "left", rotation=90, va="center", ha="right")
     ax.text(half_track + 0.05, 0, "right", rotation=90, va="center", ha="left")
     ax.set_xlim(-half_track - 0.5, half_track + 0.5)
     ax.set_ylim(-wheelbase_m / 2 - 0.6, wheelbase_m / 2 + 0.7)
     ax.set_aspect("equal")
-    ax.set_xlabel("lateral position from the geometric centre, right positive [m]")
+    ax.set_xlabel("lateral position [m]\n(from the geometric centre, right positive)")
     ax.set_ylabel("longitudinal position, front positive [m]")
-    ax.legend(loc="lower center", fontsize=7, bbox_to_anchor=(0.5, -0.42))
-    ax.set_title("Top view: centre of gravity positions (Fig. 11)", fontsize=10)
-    fig.tight_layout()
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", fontsize=8)
+    ax.set_title("Top view: centre of gravity positions", fontsize=10)
+    fig.tight_layout(rect=(0, 0.16, 1, 1))
     return fig
 
 
@@ -167,15 +175,18 @@ def plot_fig9(amplitude_m, wavelength_m, length_m=5.0):
 def plot_fig10(study):
     """Fig. 10: total averaged harvested power vs speed, scaled to a whole vehicle."""
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    markers = {"quarter": "s", "half": "^", "full": "o"}
+    # Curves that coincide stay visible: large open circles, then smaller markers on top.
+    markers = {"full": dict(marker="o", markersize=11, markerfacecolor="none", markeredgewidth=1.6),
+               "half": dict(marker="^", markersize=7),
+               "quarter": dict(marker="s", markersize=4)}
     for name in ("full", "half", "quarter"):
         if name not in study.results:
             continue
         r = study.results[name]
         scale = r.vehicle_scale
         label = MODEL_LABELS[name] if scale == 1 else f"{scale} x {MODEL_LABELS[name]}"
-        ax.plot(study.speeds_m_per_s, scale * r.total_power_w, marker=markers[name],
-                label=label, **MODEL_STYLES[name])
+        ax.plot(study.speeds_m_per_s, scale * r.total_power_w, label=label,
+                **markers[name], **MODEL_STYLES[name])
     ax.set_xlabel("vehicle speed [m/s]")
     ax.set_ylabel("total averaged harvested power [W]")
     ax.set_title(f"Sine road (A = {study.amplitude_m:g} m, wavelength {study.wavelength_m:g} m), "
@@ -202,7 +213,7 @@ def plot_fig14(time_s, profiles_by_class, speed_m_per_s):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"Road profiles under the front wheel at {speed_m_per_s:.3f} m/s "
+    fig.suptitle(f"Road profiles under a wheel at {speed_m_per_s:.3f} m/s "
                  f"({3.6 * speed_m_per_s:.0f} km/h)", fontsize=10)
     fig.tight_layout()
     return fig
@@ -221,7 +232,7 @@ def plot_fig15(cycles):
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", fontsize=8)
         secondary = ax.secondary_yaxis("right", functions=(lambda v: 3.6 * v, lambda k: k / 3.6))
-        secondary.set_ylabel("[km/h]")
+        secondary.set_ylabel("speed [km/h]")
     fig.tight_layout()
     return fig
 
@@ -254,10 +265,12 @@ def plot_fig17(study):
         ax.set_ylabel("total averaged harvested power [W]")
         ax.set_title(f"road class {letter}", fontsize=10)
         ax.grid(True, axis="y", alpha=0.3)
-        ax.legend(loc="center right", fontsize=7)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=9,
+               bbox_to_anchor=(0.5, 0.0))
     fig.suptitle(f"Mean over {study.realizations} road realizations with "
                  f"{100 * study.confidence:g} % confidence intervals (stops included)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig
 
 

@@ -31,8 +31,12 @@ class ProgressBar:
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
     def update(self, done: int, total: int | None = None) -> None:
+        """Report `done` of `total`; ``done == 0`` (the work starts now) restarts the clock."""
         if total is not None:
             self.total = max(1, int(total))
+        if done == 0:
+            self.start = time.monotonic()
+            return
         if not self.enabled:
             return
         elapsed = time.monotonic() - self.start

@@ -53,6 +53,10 @@ _IMAGE_CHECK_SCRIPT = (
     "document.body.dataset.imagesLoaded=n;document.body.dataset.imagesTotal=im.length;});</script>")
 
 
+def _n(count: int, one: str, many: str) -> str:
+    return f"{count} {one if count == 1 else many}"
+
+
 def _e(text) -> str:
     return html.escape(str(text))
 
@@ -94,8 +98,9 @@ def render_report(parameters, figures, claims, run_info) -> str:
     parts.append(
         f"<p>This page was written by <code>{_e(run_info['command'])}</code>. It reruns every analysis "
         f"of the paper with the baseline parameters and checks the paper's statements about its "
-        f"(lost) figures against the numbers computed here: {counts['holds']} claims hold, "
-        f"{counts['partly']} hold in part, {counts['does not hold']} do not hold. Where the model "
+        f"(lost) figures against the numbers computed here: {_n(counts['holds'], 'claim holds', 'claims hold')}, "
+        f"{_n(counts['partly'], 'holds', 'hold')} in part, "
+        f"{_n(counts['does not hold'], 'does not hold', 'do not hold')}. Where the model "
         f"disagrees with the paper the claims table says so and gives the likely reason.</p>")
     parts.append(_table(["run", "value"], [[k, _fmt(v)] for k, v in run_info.items()]))
 

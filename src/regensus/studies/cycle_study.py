@@ -251,6 +251,8 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
         return out
 
     done_callback = (lambda k: progress(k, n)) if progress is not None else None
+    if progress is not None:
+        progress(0, n)
     rows = np.array(run_realizations(one_realization, seed, n, workers, done_callback))
 
     cases = {}

@@ -104,6 +104,8 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
                          for m, sim in zip(model_objs, simulators)])
 
     done = (lambda k: progress(k, n)) if progress is not None else None
+    if progress is not None:
+        progress(0, n)
     rows = np.array(run_realizations(one_realization, seed, n, workers, done))
     for j, m in enumerate(model_objs):
         ci = confidence_interval(rows[:, j], c)
