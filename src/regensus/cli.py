@@ -123,9 +123,19 @@ def params(ctx):
         lines.append(f"  {name:8s} " + "; ".join(parts))
     out = ctx.output_dir()
     if out is not None:
-        from .outputs import write_json
+        from . import plots
+        from .outputs import save_figure, write_csv, write_json
 
         write_json(out / "params.json", data)
+        rows = [(section, key, value) for section in ("vehicle", "harvester", "derived")
+                for key, value in data[section].items()]
+        write_csv(out / "params.csv", {"section": [r[0] for r in rows], "name": [r[1] for r in rows],
+                                       "value": [r[2] for r in rows]},
+                  "resolved parameters and derived values (SI units, as in the names)")
+        fig = plots.plot_modal_frequencies(modal)
+        save_figure(fig, out / "params_modes.png")
+        plots.close(fig)
+        lines.append(f"wrote params.json, params.csv and params_modes.png to {out}")
     ctx.emit(data, "\n".join(lines))
 
 
@@ -236,9 +246,23 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
     }
     out = ctx.output_dir()
     if out is not None:
-        from .outputs import write_json
+        from . import plots
+        from .frequency import frequency_grid, power_transmissibility
+        from .models import build_model
+        from .outputs import save_figure, write_csv, write_json
 
         write_json(out / "calibration.json", data)
+        grid = frequency_grid()
+        before = power_transmissibility(build_model(model_name, ctx.parameters), grid)
+        after = power_transmissibility(build_model(model_name, result.parameters), grid)
+        write_csv(out / "calibration.csv", {"frequency_hz": grid,
+                                            "total_before_w_per_m2": before.total_w_per_m2,
+                                            "total_after_w_per_m2": after.total_w_per_m2},
+                  f"{model_name} model: total power transmissibility before and after solving "
+                  f"{parameter}")
+        fig = plots.plot_calibration(before, after, parameter, result.initial_value, result.value)
+        save_figure(fig, out / "calibration.png")
+        plots.close(fig)
     ctx.emit(data, f"{result.parameter} = {result.value:.6g} puts the {result.model_name} model's "
                    f"main power peak at {result.achieved_peak_hz:.6g} Hz "
                    f"(was {result.initial_value:.6g})")

@@ -90,10 +90,28 @@ def register(cli) -> None:
                         transient_s=study.transient_s)
         out = ctx.output_dir()
         if out is not None:
-            from .outputs import write_json
+            from . import plots
+            from .outputs import save_figure, write_csv, write_json
 
             write_json(out / "road.json", data)
-            lines.append(f"wrote road.json to {out}")
+            names = list(study.results)
+            r = [study.results[n] for n in names]
+            columns = {"model": names, "vehicle_scale": [x.vehicle_scale for x in r],
+                       "expected_total_power_w": [x.expected_total_power_w for x in r]}
+            mc = study.realizations > 0
+            if mc:
+                columns.update(mean_total_power_w=[x.mean_total_power_w for x in r],
+                               ci_low_w=[x.ci_low_w for x in r], ci_high_w=[x.ci_high_w for x in r])
+            write_csv(out / "road.csv", columns, f"class {study.road_class} at {speed:g} m/s; "
+                      f"each model's own total")
+            fig = plots.plot_model_powers(
+                names, [x.vehicle_scale for x in r], [x.expected_total_power_w for x in r],
+                [x.mean_total_power_w for x in r] if mc else None,
+                [x.ci_low_w for x in r] if mc else None, [x.ci_high_w for x in r] if mc else None,
+                title=f"ISO 8608 class {study.road_class} at {speed:g} m/s")
+            save_figure(fig, out / "road.png")
+            plots.close(fig)
+            lines.append(f"wrote road.json, road.csv and road.png to {out}")
         ctx.emit(data, "\n".join(lines))
 
     @cli.command()
@@ -156,7 +174,14 @@ def register(cli) -> None:
             write_csv(out / "cycle_realizations.csv", columns,
                       f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
                       f"per realization (model's own total)")
-            lines.append(f"wrote cycle.json and cycle_realizations.csv to {out}")
+            from . import plots
+            from .outputs import save_figure
+
+            fig = plots.plot_realizations([study.cases[(letter, name, m)] for m in study.model_names],
+                                          title=f"{name}, class {letter}")
+            save_figure(fig, out / "cycle.png")
+            plots.close(fig)
+            lines.append(f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}")
         ctx.emit(data, "\n".join(lines))
 
     @cli.command()

@@ -275,3 +275,80 @@ def plot_fig17(study):
 
 
 VEHICLE_SCALE_LABEL = {"quarter": "4 x ", "half": "2 x ", "full": ""}
+
+
+def plot_modal_frequencies(modes_by_model):
+    """Natural frequencies and damping ratios of each model's oscillatory modes."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, (name, modes) in enumerate(modes_by_model.items()):
+        f = modes["natural_frequency_hz"]
+        ax.scatter(f, [k] * len(f), s=[400 * z for z in modes["damping_ratio"]],
+                   color=MODEL_STYLES[name]["color"], alpha=0.7, label=MODEL_LABELS[name])
+    ax.set_yticks(range(len(modes_by_model)))
+    ax.set_yticklabels([MODEL_LABELS[n] for n in modes_by_model])
+    ax.set_ylim(-0.7, len(modes_by_model) - 0.3)
+    ax.set_xlabel("natural frequency [Hz] (marker area ~ damping ratio)")
+    ax.set_title("Oscillatory modes of the damped models", fontsize=10)
+    ax.grid(True, axis="x", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_calibration(before, after, parameter, initial, value):
+    """Total power transmissibility before and after a calibration."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    ax.plot(before.frequency_hz, before.total_w_per_m2, color="0.5", linestyle="--",
+            label=f"{parameter} = {initial:.4g} (before)")
+    ax.plot(after.frequency_hz, after.total_w_per_m2, color="tab:blue",
+            label=f"{parameter} = {value:.4g} (calibrated)")
+    ax.axvline(after.main_peak.frequency_hz, color="tab:red", linewidth=0.8,
+               label=f"main peak {after.main_peak.frequency_hz:.4g} Hz")
+    _finish(ax, f"{MODEL_LABELS.get(after.model_name, after.model_name)} model, calibration")
+    fig.tight_layout()
+    return fig
+
+
+def plot_model_powers(names, scales, expected_w, mc_mean_w=None, mc_low_w=None, mc_high_w=None,
+                      title=""):
+    """Per-model power scaled to a vehicle: expected value bars, Monte Carlo mean with CI."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    x = np.arange(len(names))
+    labels = [f"{s} x {MODEL_LABELS[n]}" if s != 1 else MODEL_LABELS[n] for n, s in zip(names, scales)]
+    scaled = np.asarray(scales, dtype=float)
+    ax.bar(x, scaled * np.asarray(expected_w), color=[MODEL_STYLES[n]["color"] for n in names],
+           alpha=0.5, label="expected (from the road PSD)")
+    if mc_mean_w is not None:
+        mean = scaled * np.asarray(mc_mean_w)
+        err = [mean - scaled * np.asarray(mc_low_w), scaled * np.asarray(mc_high_w) - mean]
+        ax.errorbar(x, mean, yerr=err, fmt="o", color="black", capsize=6,
+                    label="Monte Carlo mean and confidence interval")
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels, fontsize=8)
+    ax.set_ylabel("total harvested power, scaled to a vehicle [W]")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def plot_realizations(cases, title=""):
+    """Per-realization cycle-averaged power of each model, scaled to a vehicle."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for k, case in enumerate(cases):
+        s = case.vehicle_scale
+        values = s * case.realizations_w
+        jitter = np.linspace(-0.15, 0.15, values.size) if values.size > 1 else np.zeros(1)
+        ax.plot(k + jitter, values, "o", markersize=3, alpha=0.6, color=MODEL_STYLES[case.model_name]["color"])
+        ax.errorbar([k + 0.3], [s * case.mean_total_power_w],
+                    yerr=[[s * (case.mean_total_power_w - case.ci_low_w)],
+                          [s * (case.ci_high_w - case.mean_total_power_w)]],
+                    fmt="s", color="black", capsize=5)
+    ax.set_xticks(range(len(cases)))
+    ax.set_xticklabels([f"{VEHICLE_SCALE_LABEL[c.model_name]}{MODEL_LABELS[c.model_name]}" for c in cases],
+                       fontsize=8)
+    ax.set_ylabel("cycle-averaged harvested power, scaled to a vehicle [W]")
+    ax.set_title(title + " (dots: realizations; square: mean and confidence interval)", fontsize=9)
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    return fig
