@@ -142,7 +142,7 @@ class TimeDomainSimulator:
         self._method = method
         self._reduce = reduce
         self._lti = LTISimulator(ss.A, ss.B, ss.C, ss.D, step_s, method=method)
-        self._forms, self._stored = self._quadratic_forms()
+        self._forms = self._quadratic_forms()
         self._reduced: dict = {}
 
     def static_equilibrium(self, u0) -> np.ndarray:
@@ -253,7 +253,7 @@ class TimeDomainSimulator:
             stored += 0.5 * m.tyre_stiffness[i] * outer(vec(np.r_[uy[i], q], np.r_[1.0, -E[i]]))
         stored[np.ix_(cur, cur)] += 0.5 * m.harvester.coil_inductance_h * np.eye(nc)
         forms["stored_energy"] = stored
-        return forms, stored
+        return forms
 
     def run(self, inputs, x0=None, averaging_start_s: float = 0.0, keep_series: bool = True,
             chunk_size: int | None = None, harvest_windows_s=()) -> TimeDomainResult:
