@@ -74,6 +74,9 @@ def common_options(func):
                   help="Directory for CSV data and PNG plots (created if missing).")
     @functools.wraps(func)
     def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
+        for option, value in (("--out", out), ("--vehicle", vehicle), ("--harvester", harvester)):
+            if value is not None and not str(value).strip():
+                raise RegensusError(f"{option} '': give a path")
         ctx = Context(vehicle, harvester, assignments, as_json, out)
         if out is not None:
             check_output_dir(out)  # reject a bad --out before any work, creating nothing
@@ -162,6 +165,11 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     f = frequency_grid(fmin, fmax, points)
     params = ctx.parameters
     if cog is not None:
+        explicit = [a for a in ctx.assignments if a.split("=")[0].strip().startswith("vehicle.cog_")]
+        if explicit or (ctx.vehicle_file and (ctx.parameters.vehicle.cog_to_front_axle_m is not None
+                                              or ctx.parameters.vehicle.cog_to_left_track_m is not None)):
+            raise RegensusError(f"--cog {cog}: cannot be combined with explicit COG distances "
+                                f"(vehicle.cog_to_front_axle_m / cog_to_left_track_m); give one or the other")
         params = ParameterSet(params.vehicle.with_cog(cog), params.harvester)
     names = MODEL_CHOICES if model_name == "all" else (model_name,)
     if model_name == "all" and wheel is not None:
@@ -302,6 +310,10 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except RegensusError as exc:
         click.echo(f"regensus: error: {exc}", err=True)
+        return 1
+    except MemoryError:
+        click.echo("regensus: error: out of memory: the run is too large for this machine "
+                   "(fewer points, a shorter run or a coarser step)", err=True)
         return 1
     except click.ClickException as exc:
         click.echo(f"regensus: error: {exc.format_message()}", err=True)

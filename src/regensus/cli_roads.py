@@ -52,10 +52,13 @@ def register(cli) -> None:
     @click.option("--duration", type=float, default=60.0, show_default=True,
                   help="Monte Carlo: averaging time after the transient [s].")
     @click.option("--confidence", type=float, default=0.99, show_default=True)
+    @click.option("--step", "step_s", type=float, default=None,
+                  help="Monte Carlo simulation step [s] (default 1e-3, finer when the road "
+                       "content at this speed needs it).")
     @click.option("--quiet", is_flag=True, help="No progress bar.")
     @common_options
     def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
-             confidence, quiet):
+             confidence, step_s, quiet):
         """Expected harvested power at constant speed on an ISO 8608 road (and a Monte Carlo
         estimate with its confidence interval)."""
         from .studies.road_study import constant_speed_road_study
@@ -65,7 +68,8 @@ def register(cli) -> None:
         bar = ProgressBar(realizations, "realizations", enabled=not (quiet or ctx.as_json))
         study = constant_speed_road_study(_models(model_name), road_class, speed, realizations, seed,
                                           duration, confidence, tracks, ctx.parameters,
-                                          band=_band(n_min, n_max), progress=bar.update)
+                                          step_s=step_s, band=_band(n_min, n_max),
+                                          progress=bar.update)
         bar.close()
         data = {"road_class": study.road_class, "speed_m_per_s": study.speed_m_per_s,
                 "tracks": tracks}

@@ -375,7 +375,9 @@ class DrivingCycle:
         """
         lines = [f"{_TIME_COLUMN},{_SPEED_COLUMNS[0]}"]
         lines += [f"{t!r},{v!r}" for t, v in zip(self.time_s.tolist(), self.speed_m_per_s.tolist())]
-        Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+        from .outputs import atomic_write_text
+
+        atomic_write_text(path, "\n".join(lines) + "\n")
 
     @classmethod
     def from_name(cls, name: str) -> "DrivingCycle":
@@ -444,6 +446,9 @@ def load_cycle(name_or_path: Union[str, "os.PathLike[str]", DrivingCycle]) -> Dr
     """
     if isinstance(name_or_path, DrivingCycle):
         return name_or_path
+    if isinstance(name_or_path, str) and not name_or_path.strip():
+        raise InputError(f"cycle '': give a built-in name ({', '.join(builtin_cycle_names())}) "
+                         f"or a CSV file")
     if isinstance(name_or_path, str):
         canonical = _canonical_builtin_name(name_or_path)
         if canonical is not None:

@@ -35,6 +35,9 @@ __all__ = [
     "locate_peaks",
 ]
 
+#: Largest frequency grid accepted (memory grows with it).
+MAX_FREQUENCY_POINTS = 10_000_000
+
 _DEFAULT_WHEEL = {"quarter": "Q", "half": "F", "full": "FR"}
 
 
@@ -60,6 +63,8 @@ def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = 25.0, points: int = 25
         raise InputError(f"fmin = {fmin_hz!r} Hz, fmax = {fmax_hz!r} Hz: fmin must be below fmax")
     if int(points) != points or points < 2:
         raise InputError(f"points = {points!r}: must be an integer >= 2")
+    if points > MAX_FREQUENCY_POINTS:
+        raise InputError(f"points = {points!r}: at most {MAX_FREQUENCY_POINTS} frequencies")
     return np.linspace(float(fmin_hz), float(fmax_hz), int(points))
 
 

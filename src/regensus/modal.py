@@ -74,7 +74,7 @@ def modal_analysis(model: SuspensionModel) -> ModalAnalysis:
             continue  # keep one of each conjugate pair
         v = vectors[:, k]
         velocity = v[n:2 * n]
-        kinetic = np.real(np.conj(velocity) * (M @ velocity))
+        kinetic = 0.5 * np.real(np.conj(velocity) * (M @ velocity))
         energies = np.append(np.maximum(kinetic, 0.0), 0.5 * L * np.sum(np.abs(v[2 * n:]) ** 2))
         # Kinetic energy per coordinate uses the diagonal share; couplings split evenly.
         dominant = labels[int(np.argmax(energies))]

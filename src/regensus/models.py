@@ -307,6 +307,11 @@ class SuspensionModel:
         A[n:2 * n, 2 * n:] = -Minv @ (kappa * S.T)
         A[2 * n:, n:2 * n] = (kappa / L) * S
         A[2 * n:, 2 * n:] = -(self.total_resistance_ohm / L) * np.eye(nc)
+        if not np.all(np.isfinite(A)):
+            raise ParameterError(
+                f"the {self.name} model's state matrix is not finite: the parameters are out of "
+                f"any physical range (e.g. harvester.load_resistance_ohm = "
+                f"{self.harvester.load_resistance_ohm:g}, coil_inductance_h = {L:g})")
         B = np.zeros((self.n_states, 2 * nc))
         B[n:2 * n, :nc] = Minv @ self.input_stiffness_matrix
         B[n:2 * n, nc:] = Minv @ self.input_damping_matrix

@@ -100,6 +100,10 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     integrand = np.real(np.einsum("fij,fjl,fil->fi", H, cross, np.conj(H)))
     mean_square_current = simpson(integrand * v, x=n, axis=0)
     per_rsa = model.harvester.load_resistance_ohm * mean_square_current
+    if not np.all(np.isfinite(per_rsa)):
+        raise InputError(f"expected power at {v:g} m/s over {spectrum.n_min_cycles_per_m:g} to "
+                         f"{spectrum.n_max_cycles_per_m:g} cycle/m is not finite: speed or band "
+                         f"out of range")
     return ExpectedPower(model.name, v, {c: float(p) for c, p in zip(names, per_rsa)},
                          float(per_rsa.sum()))
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import trapezoid
 
 from ..cycles import DrivingCycle, load_cycle
 from ..errors import InputError
@@ -141,7 +142,7 @@ def quasi_stationary_power_w(cycle: DrivingCycle, speeds_m_per_s, powers_w,
     n = int(np.ceil(cycle.duration_s / sample_s)) + 1
     t = cycle.time_s[0] + np.linspace(0.0, cycle.duration_s, n)
     p = np.interp(cycle.speed_at(t), speeds_m_per_s, powers_w)
-    energy = float(np.trapezoid(p, t))
+    energy = float(trapezoid(p, t))
     return energy / cycle.duration_s, energy / cycle.moving_time_s
 
 
@@ -200,6 +201,12 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
     cycle_objs = {}
     for item in cycles:
         cyc = load_cycle(item)
+        if cyc.moving_time_s <= 0:
+            raise InputError(f"cycle {cyc.name!r}: the vehicle never moves (all speeds 0); a "
+                             f"cycle needs some driving")
+        if cyc.duration_s < 2 * step_s:
+            raise InputError(f"cycle {cyc.name!r}: lasts {cyc.duration_s:g} s, shorter than two "
+                             f"simulation steps of {step_s:g} s")
         cycle_objs[cyc.name] = cyc
     if not cycle_objs:
         raise InputError("cycles: give at least one")

@@ -13,6 +13,7 @@ from ..montecarlo import check_confidence, check_realizations, confidence_interv
 from ..parameters import ParameterSet
 from ..roads import RoadSpectrum, generate_road
 from ..stochastic import expected_power
+from ..lti import check_sample_count
 from ..timedomain import TimeDomainSimulator
 from ..wheel_inputs import DriveSampler, _check_step
 from .sine_study import VEHICLE_SCALE, slowest_decay_rate_1_per_s
@@ -53,7 +54,7 @@ class RoadStudy:
 def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m_per_s: float = 20.0,
                               realizations: int = 0, seed: int = 1, duration_s: float = 60.0,
                               confidence: float = 0.99, n_tracks: int = 1,
-                              parameters: ParameterSet | None = None, step_s: float = 1e-3,
+                              parameters: ParameterSet | None = None, step_s: float | None = None,
                               spacing_m: float = 0.05, band: dict | None = None,
                               transient_tolerance: float = 1e-6, workers: int | None = None,
                               progress=None) -> RoadStudy:
@@ -81,9 +82,15 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
         raise InputError(f"duration = {duration_s!r} s: must be finite and > 0")
     if v == 0:
         raise InputError("speed = 0 m/s: a stopped vehicle harvests nothing; Monte Carlo needs a speed > 0")
+    if step_s is None:
+        # 1 ms, or finer so the road content v * n_max gets >= 10 samples per period.
+        step_s = min(1e-3, 1.0 / (10.0 * v * spectrum.n_max_cycles_per_m))
+    if not math.isfinite(step_s) or step_s <= 0:
+        raise InputError(f"step = {step_s!r} s: must be finite and > 0")
     settle = max(math.log(1 / transient_tolerance) / slowest_decay_rate_1_per_s(m) for m in model_objs)
     n_settle = math.ceil(settle / step_s)
-    n_total = n_settle + math.ceil(duration_s / step_s) + 1
+    n_total = check_sample_count(n_settle + math.ceil(duration_s / step_s) + 1,
+                                 f"duration = {duration_s:g} s at a {step_s:g} s step")
     time_s = step_s * np.arange(n_total)
     wheelbase = params.vehicle.wheelbase_m
     length = v * time_s[-1] + wheelbase + 1.0

@@ -30,6 +30,7 @@ from ..frequency import harmonic_response
 from ..models import MODEL_NAMES, build_model
 from ..parameters import ParameterSet
 from ..roads import SineRoad
+from ..lti import check_sample_count
 from ..timedomain import TimeDomainSimulator
 from ..wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 
@@ -167,6 +168,8 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
                 step = period / per_period
             n_settle = math.ceil(settle / step)
             n_window = round(window / step)
+            check_sample_count(n_settle + n_window + 1,
+                               f"sine road at {speed:g} m/s, wavelength {wavelength_m:g} m")
             time_s = step * np.arange(n_settle + n_window + 1)
             if step not in simulators:
                 simulators[step] = TimeDomainSimulator(model, step)
