@@ -83,6 +83,17 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     if v == 0:
         return ExpectedPower(model.name, 0.0, {c: 0.0 for c in names}, 0.0)
     n = _spatial_grid(spectrum, points)
+    with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked below
+        per_rsa = _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m)
+    if not np.all(np.isfinite(per_rsa)):
+        raise InputError(f"expected power at {v:g} m/s over {spectrum.n_min_cycles_per_m:g} to "
+                         f"{spectrum.n_max_cycles_per_m:g} cycle/m is not finite: speed or band "
+                         f"out of range")
+    return ExpectedPower(model.name, v, {c: float(p) for c, p in zip(names, per_rsa)},
+                         float(per_rsa.sum()))
+
+
+def _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m) -> np.ndarray:
     H = current_transfer(model, v * n)  # (nf, rsa, wheel) [A/m]
     delays = np.array([c.behind_front_axle_m for c in model.corners])
     phase = np.exp(-2j * np.pi * n[:, None] * delays[None, :])  # (nf, wheel)
@@ -99,13 +110,7 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     cross = coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
     integrand = np.real(np.einsum("fij,fjl,fil->fi", H, cross, np.conj(H)))
     mean_square_current = simpson(integrand * v, x=n, axis=0)
-    per_rsa = model.harvester.load_resistance_ohm * mean_square_current
-    if not np.all(np.isfinite(per_rsa)):
-        raise InputError(f"expected power at {v:g} m/s over {spectrum.n_min_cycles_per_m:g} to "
-                         f"{spectrum.n_max_cycles_per_m:g} cycle/m is not finite: speed or band "
-                         f"out of range")
-    return ExpectedPower(model.name, v, {c: float(p) for c, p in zip(names, per_rsa)},
-                         float(per_rsa.sum()))
+    return model.harvester.load_resistance_ohm * mean_square_current
 
 
 def expected_total_power_vs_speed(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m_per_s,
