@@ -97,34 +97,29 @@ class SpeedTrace:
                              f"speeds must be finite and >= 0")
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "speed_m_per_s", v)
-        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
-        object.__setattr__(self, "_cumulative_m", cumulative)
+        # The piecewise-linear arithmetic (speed, exact distance) is the driving cycle's.
+        from .cycles import DrivingCycle
+
+        object.__setattr__(self, "_trace", DrivingCycle("speed trace", t, v))
 
     @property
     def duration_s(self) -> float:
         return float(self.time_s[-1] - self.time_s[0])
 
-    def _check(self, t: np.ndarray) -> None:
+    def _inside(self, time_s) -> np.ndarray:
+        t = np.asarray(time_s, dtype=float)
         slack = 1e-12 * max(1.0, abs(float(self.time_s[-1])))
         if t.size and (t.min() < self.time_s[0] - slack or t.max() > self.time_s[-1] + slack):
             raise InputError(f"speed trace covers {self.time_s[0]:g} to {self.time_s[-1]:g} s, "
                              f"shorter than the requested {t.min():g} to {t.max():g} s")
+        return np.clip(t, self.time_s[0], self.time_s[-1])
 
     def speed_at(self, time_s):
-        t = np.asarray(time_s, dtype=float)
-        self._check(t)
-        return np.interp(t, self.time_s, self.speed_m_per_s)
+        return self._trace.speed_at(self._inside(time_s))
 
     def position_at(self, time_s):
         """Distance travelled since the first sample [m] (piecewise quadratic, exact)."""
-        t = np.asarray(time_s, dtype=float)
-        self._check(t)
-        k = np.clip(np.searchsorted(self.time_s, t, side="right") - 1, 0, self.time_s.size - 2)
-        t0 = self.time_s[k]
-        dt = t - t0
-        v0 = self.speed_m_per_s[k]
-        slope = (self.speed_m_per_s[k + 1] - v0) / (self.time_s[k + 1] - t0)
-        return self._cumulative_m[k] + v0 * dt + 0.5 * slope * dt ** 2
+        return self._trace.position_at(self._inside(time_s))
 
 
 def as_speed_profile(speed) -> SpeedProfile:
