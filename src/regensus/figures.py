@@ -45,6 +45,8 @@ class StudyCache:
     workers: int | None = None
     progress: object = None
     sine_method: str = "time"
+    sine_amplitude_m: float = 0.03
+    sine_wavelength_m: float = 1.0
     _store: dict = field(default_factory=dict)
 
     def get(self, key, build):
@@ -65,7 +67,9 @@ class StudyCache:
     def sine(self):
         from .studies.sine_study import sine_speed_study
 
-        return self.get("sine", lambda: sine_speed_study(method=self.sine_method,
+        return self.get("sine", lambda: sine_speed_study(amplitude_m=self.sine_amplitude_m,
+                                                         wavelength_m=self.sine_wavelength_m,
+                                                         method=self.sine_method,
                                                          parameters=self.parameters))
 
     def cycles(self):
@@ -131,14 +135,15 @@ def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
         data = {"peaks": [(p.frequency_hz, p.total_w_per_m2) for p in full.peaks]}
         caption = "Fig. 8: power transmissibility of each RSA of the full model, front right wheel excited."
     elif number == 9:
-        study = cache.sine()
-        fig = plots.plot_fig9(study.amplitude_m, study.wavelength_m)
+        from .roads import SineRoad
+
+        road = SineRoad(cache.sine_amplitude_m, cache.sine_wavelength_m)
+        fig = plots.plot_fig9(road.amplitude_m, road.wavelength_m)
         s = np.linspace(0.0, 5.0, 501)
-        columns = {"distance_m": s,
-                   "elevation_m": study.amplitude_m * np.sin(2 * np.pi * s / study.wavelength_m)}
-        data = {"amplitude_m": study.amplitude_m, "wavelength_m": study.wavelength_m}
-        caption = (f"Fig. 9: the sine road, amplitude {study.amplitude_m:g} m, wavelength "
-                   f"{study.wavelength_m:g} m, the same under left and right wheels.")
+        columns = {"distance_m": s, "elevation_m": road.evaluate(s, 0)[0]}
+        data = {"amplitude_m": road.amplitude_m, "wavelength_m": road.wavelength_m}
+        caption = (f"Fig. 9: the sine road, amplitude {road.amplitude_m:g} m, wavelength "
+                   f"{road.wavelength_m:g} m, the same under left and right wheels.")
     elif number == 10:
         study = cache.sine()
         fig = plots.plot_fig10(study)
