@@ -15,21 +15,9 @@ from regensus.cli import main
 from regensus.frequency import frequency_grid, power_transmissibility
 from regensus.models import build_model
 
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+from cli_helpers import PNG_MAGIC, run, run_json
+
 SCRIPT = Path(sys.executable).parent / "regensus"
-
-
-def run(capsys, *args):
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def run_json(capsys, *args):
-    code, out, err = run(capsys, *args, "--json")
-    assert code == 0, err
-    assert err == ""
-    return json.loads(out)
 
 
 def read_csv_columns(path: Path) -> dict[str, list[float]]:

@@ -17,21 +17,9 @@ from regensus.roads import RoadSpectrum
 from regensus.stochastic import expected_power
 from regensus.studies.cycle_study import run_cycle_study
 
+from cli_helpers import PNG_MAGIC, run, run_json
+
 MODELS = ("quarter", "half", "full")
-PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def run(capsys, *args):
-    code = main([str(a) for a in args])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def run_json(capsys, *args):
-    code, out, err = run(capsys, *args, "--json")
-    assert code == 0, err
-    assert err == ""
-    return json.loads(out)
 
 
 def assert_one_error_line(capsys, *args, contains=()):

@@ -262,6 +262,14 @@ class DrivingCycle:
                         self.time_s.size - 2)
         return t, index
 
+    def _segment(self, time_s, what: str):
+        """Query times, their segment, time into it, its start speed and its acceleration."""
+        t, index = self._segment_index(time_s, what)
+        t_a = self.time_s[index]
+        v_a = self.speed_m_per_s[index]
+        slope = (self.speed_m_per_s[index + 1] - v_a) / (self.time_s[index + 1] - t_a)
+        return t, index, t - t_a, v_a, slope
+
     def speed_at(self, time_s):
         """Speed at the given time(s), linear between samples.
 
@@ -280,11 +288,8 @@ class DrivingCycle:
         regensus.errors.InputError
             If a time is non-finite or outside the trace (no extrapolation).
         """
-        t, index = self._segment_index(time_s, "speed_at")
-        t_a = self.time_s[index]
-        v_a = self.speed_m_per_s[index]
-        slope = (self.speed_m_per_s[index + 1] - v_a) / (self.time_s[index + 1] - t_a)
-        speed = v_a + slope * (t - t_a)
+        _, index, tau, v_a, slope = self._segment(time_s, "speed_at")
+        speed = v_a + slope * tau
         return float(speed) if speed.ndim == 0 else speed
 
     def position_at(self, time_s):
@@ -309,11 +314,7 @@ class DrivingCycle:
         regensus.errors.InputError
             If a time is non-finite or outside the trace (no extrapolation).
         """
-        t, index = self._segment_index(time_s, "position_at")
-        t_a = self.time_s[index]
-        v_a = self.speed_m_per_s[index]
-        slope = (self.speed_m_per_s[index + 1] - v_a) / (self.time_s[index + 1] - t_a)
-        tau = t - t_a
+        _, index, tau, v_a, slope = self._segment(time_s, "position_at")
         position = self._position_m[index] + tau * (v_a + 0.5 * slope * tau)
         # The quadratic never decreases inside a segment (speed >= 0 there), but rounding
         # can leave it a hair past the next sample's position: clip so positions stay
