@@ -7,7 +7,7 @@ Run as a plain script::
 
 In one process it times
 
-* regensus' study (:func:`regensus.studies.cycle_study.run_cycle_study`): one simulation
+* regensus' study (:func:`regensus.studies.cycle.run_cycle_study`): one simulation
   per realization, cycle and model at the reference class (the other classes follow by
   the exact Gd(n0) scaling of a linear model), interpolation weights computed once per
   cycle, exact discretizations cached, identical left/right inputs reduced to the
@@ -28,13 +28,13 @@ import time
 
 import numpy as np
 
-from regensus.cycles import load_cycle
-from regensus.models import build_model
-from regensus.montecarlo import realization_seeds
-from regensus.roads import RoadSpectrum, generate_road
-from regensus.studies.cycle_study import PAPER_CLASSES, PAPER_CYCLES, run_cycle_study
-from regensus.timedomain import TimeDomainSimulator
-from regensus.wheel_inputs import wheel_inputs
+from regensus.excitation.cycles import load_cycle
+from regensus.model.assembly import build_model
+from regensus.studies.montecarlo import realization_seeds
+from regensus.excitation.roads import RoadSpectrum, generate_road
+from regensus.studies.cycle import PAPER_CLASSES, PAPER_CYCLES, run_cycle_study
+from regensus.solvers.timedomain import TimeDomainSimulator
+from regensus.excitation.wheel_inputs import wheel_inputs
 
 MODELS = ("quarter", "half", "full")
 

@@ -7,7 +7,7 @@ Run as a plain script::
 
 It times, in one process and on the same state space and input:
 
-* :class:`regensus.lti.LTISimulator` (outputs kept, and a totals-only run with exact
+* :class:`regensus.solvers.lti.core.LTISimulator` (outputs kept, and a totals-only run with exact
   quadratic integrals, both on the automatically chosen path and on the blocked path);
 * ``scipy.signal.lsim(..., interp=True)`` (same FOH input model);
 * ``scipy.integrate.solve_ivp(method="Radau", rtol=1e-6, jac=A)`` on a short slice,
@@ -16,7 +16,7 @@ It times, in one process and on the same state space and input:
 It prints the times, the speed ratios, the largest relative difference of our outputs
 from lsim's (per output channel, max |diff| / max |lsim|) and peak memory.
 
-The model is the project's full vehicle model when ``regensus.models`` exposes one
+The model is the project's full vehicle model when ``regensus.model.assembly`` exposes one
 (a builder of the "full" model with a state-space export); otherwise an 18-state
 stand-in built here: body heave/pitch/roll, four wheels, four regenerative coils.
 """
@@ -35,7 +35,7 @@ import numpy as np
 import scipy.integrate
 import scipy.signal
 
-from regensus.lti import LTISimulator, output_quadratic_form
+from regensus.solvers.lti.core import LTISimulator, output_quadratic_form
 
 __all__ = ["StateSpace", "stand_in_full_vehicle", "project_full_vehicle", "smooth_road_input",
            "main"]
@@ -106,9 +106,9 @@ def stand_in_full_vehicle() -> StateSpace:
 
 
 def project_full_vehicle() -> StateSpace | None:
-    """``regensus.models.build_model("full").state_space``, or None if unavailable."""
+    """``regensus.model.assembly.build_model("full").state_space``, or None if unavailable."""
     try:
-        from regensus.models import build_model  # noqa: PLC0415 - optional module
+        from regensus.model.assembly import build_model  # noqa: PLC0415 - optional module
     except ImportError:
         return None
     model = build_model("full")
@@ -117,7 +117,7 @@ def project_full_vehicle() -> StateSpace | None:
     weights = {i: load_ohm for i, name in enumerate(ss.output_names)
                if name.startswith("current_")}
     return StateSpace(np.asarray(ss.A, float), np.asarray(ss.B, float), np.asarray(ss.C, float),
-                      np.asarray(ss.D, float), 'regensus.models.build_model("full").state_space',
+                      np.asarray(ss.D, float), 'regensus.model.assembly.build_model("full").state_space',
                       tuple(ss.output_names), weights)
 
 
@@ -192,7 +192,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=3, help="runs of each regensus case")
     parser.add_argument("--skip-lsim", action="store_true", help="do not run scipy lsim")
     parser.add_argument("--stand-in", action="store_true",
-                        help="use the stand-in model even if regensus.models is available")
+                        help="use the stand-in model even if regensus.model.assembly is available")
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args(argv)
     if args.duration_s <= 0 or args.rate_hz <= 0 or args.repeats < 1:

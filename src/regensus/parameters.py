@@ -4,7 +4,7 @@ The baseline vehicle is the paper's Table 1 and the arm-teeth regenerative shock
 (RSA) its Table 2, with the readings of the model notes for the damaged values:
 
 * the flywheel inertia ``J_FW`` is missing from Table 2; 6.8e-3 kg m^2 puts the quarter
-  model's main power peak at the paper's 8.6 Hz (:mod:`regensus.calibration` recovers it);
+  model's main power peak at the paper's 8.6 Hz (:mod:`regensus.studies.calibration` recovers it);
 * the sun-gear inertia printed "2.4E-7E-6" is read as 2.4e-7 kg m^2;
 * the loss damping ``c_L`` is Table 2's 100 N s/m; Eq. (3)'s value (about 16.2 N s/m) is
   offered by setting ``loss_damping_n_s_per_m = "eq3"``.
@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from .errors import DataFileError, ParameterError
+from regensus.errors import DataFileError, ParameterError
 
 __all__ = [
     "VehicleParameters",
@@ -149,7 +149,7 @@ class VehicleParameters(_ParameterMixin):
     """Parameters of the whole vehicle (the paper's Table 1); every corner is identical.
 
     The quarter model carries a quarter of the body mass, the half model half the body mass
-    and half the pitch inertia (see :mod:`regensus.models`).
+    and half the pitch inertia (see :mod:`regensus.model.assembly`).
 
     Parameters
     ----------
@@ -317,7 +317,7 @@ class HarvesterParameters(_ParameterMixin):
     generator_inertia_kg_m2, sun_inertia_kg_m2 : float
         J_g (5.74e-6) and J_s (2.4e-7, the notes' reading of "2.4E-7E-6") kg m^2.
     flywheel_inertia_kg_m2 : float
-        J_FW, missing from Table 2; 6.8e-3 kg m^2 (see :mod:`regensus.calibration`).
+        J_FW, missing from Table 2; 6.8e-3 kg m^2 (see :mod:`regensus.studies.calibration`).
     planet_radius_m, equivalent_radius_m, rotor_radius_m : float
         r_P (9.25e-3 m), r (3.268e-2 m), r_g (0.01 m).
     loss_damping_n_s_per_m : float or "eq3"

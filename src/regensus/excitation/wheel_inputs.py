@@ -1,0 +1,457 @@
+"""The one path from roads to models: a road in space and a speed in time give wheel inputs.
+
+The vehicle's front axle is at road position ``start_m + s(t)``, with s(t) the integral
+of the speed. A wheel ``behind_front_axle_m`` behind it sees the road at
+``start_m + s(t) - behind_front_axle_m``: its displacement is the road elevation there and
+its rate the road slope times the speed, y' = z'(s) v(t). The default start puts the
+rear axle at the road's origin, so every wheel is on the road from t = 0. A stopped vehicle
+(v = 0) sees a road that does not change.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from regensus.errors import InputError
+from regensus.model.assembly import SuspensionModel
+
+__all__ = [
+    "SpeedProfile",
+    "ConstantSpeed",
+    "SpeedTrace",
+    "WheelInputs",
+    "as_speed_profile",
+    "check_time_grid",
+    "wheel_inputs",
+    "road_bandwidth_cycles_per_m",
+    "HarmonicWheelInputs",
+    "harmonic_wheel_inputs",
+    "DriveSampler",
+    "drive_sampler_function",
+]
+
+
+class SpeedProfile(Protocol):
+    """Anything with a speed and a travelled distance as functions of time."""
+
+    def speed_at(self, time_s): ...
+
+    def position_at(self, time_s): ...
+
+
+@dataclass(frozen=True)
+class ConstantSpeed:
+    """A constant vehicle speed [m/s] (0 is a stopped vehicle)."""
+
+    speed_m_per_s: float
+
+    def __post_init__(self) -> None:
+        v = self.speed_m_per_s
+        if not math.isfinite(v) or v < 0:
+            raise InputError(f"speed = {v!r} m/s: must be finite and >= 0")
+
+    @property
+    def duration_s(self) -> float:
+        return math.inf
+
+    def speed_at(self, time_s):
+        return np.full_like(np.asarray(time_s, dtype=float), self.speed_m_per_s)
+
+    def position_at(self, time_s):
+        return self.speed_m_per_s * np.asarray(time_s, dtype=float)
+
+
+@dataclass(frozen=True)
+class SpeedTrace:
+    """A speed trace v(t), linear between samples; its distance is integrated exactly.
+
+    Attributes
+    ----------
+    time_s : ndarray
+        Strictly increasing sample times [s].
+    speed_m_per_s : ndarray
+        Speeds at those times, finite and >= 0 [m/s].
+    """
+
+    time_s: np.ndarray
+    speed_m_per_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.time_s, dtype=float)
+        v = np.asarray(self.speed_m_per_s, dtype=float)
+        if t.ndim != 1 or v.shape != t.shape:
+            raise InputError(f"speed trace: time_s ({t.shape}) and speed_m_per_s ({v.shape}) "
+                             f"must be 1-D arrays of equal length")
+        if t.size < 2:
+            raise InputError("speed trace: needs at least two samples")
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise InputError("speed trace: time_s must be finite and strictly increasing")
+        bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
+        if bad.size:
+            k = int(bad[0])
+            raise InputError(f"speed trace: speed_m_per_s[{k}] = {float(v[k])!r} at t = {float(t[k])!r} s: "
+                             f"speeds must be finite and >= 0")
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "speed_m_per_s", v)
+        # The piecewise-linear arithmetic (speed, exact distance) is the driving cycle's.
+        from regensus.excitation.cycles import DrivingCycle
+
+        object.__setattr__(self, "_trace", DrivingCycle("speed trace", t, v))
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+    def _inside(self, time_s) -> np.ndarray:
+        t = np.asarray(time_s, dtype=float)
+        slack = 1e-12 * max(1.0, abs(float(self.time_s[-1])))
+        if t.size and (t.min() < self.time_s[0] - slack or t.max() > self.time_s[-1] + slack):
+            raise InputError(f"speed trace covers {self.time_s[0]:g} to {self.time_s[-1]:g} s, "
+                             f"shorter than the requested {t.min():g} to {t.max():g} s")
+        return np.clip(t, self.time_s[0], self.time_s[-1])
+
+    def speed_at(self, time_s):
+        return self._trace.speed_at(self._inside(time_s))
+
+    def position_at(self, time_s):
+        """Distance travelled since the first sample [m] (piecewise quadratic, exact)."""
+        return self._trace.position_at(self._inside(time_s))
+
+
+def as_speed_profile(speed) -> SpeedProfile:
+    """A number becomes :class:`ConstantSpeed`; a profile object is returned as it is."""
+    if isinstance(speed, (int, float, np.floating, np.integer)):
+        return ConstantSpeed(float(speed))
+    if hasattr(speed, "speed_at") and hasattr(speed, "position_at"):
+        return speed
+    raise InputError(f"speed {speed!r}: must be a number [m/s] or a speed profile")
+
+
+def check_time_grid(time_s) -> tuple[np.ndarray, float]:
+    """Check a uniform time grid and return it with its step.
+
+    Raises
+    ------
+    InputError
+        If times are not finite, fewer than 2, not strictly increasing, or not uniform.
+    """
+    t = np.asarray(time_s, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise InputError(f"time_s: needs a 1-D array of at least 2 samples (got shape {t.shape})")
+    if not np.all(np.isfinite(t)):
+        k = int(np.flatnonzero(~np.isfinite(t))[0])
+        raise InputError(f"time_s[{k}] = {float(t[k])!r}: times must be finite")
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        k = int(np.flatnonzero(steps <= 0)[0])
+        raise InputError(f"time_s[{k + 1}] = {float(t[k + 1])!r} after {float(t[k])!r}: times must be sorted "
+                         f"and strictly increasing")
+    step = (t[-1] - t[0]) / (t.size - 1)
+    if np.max(np.abs(steps - step)) > 1e-6 * step:
+        raise InputError("time_s: the exact discretization needs a uniform time step "
+                         f"(steps range from {steps.min():g} to {steps.max():g} s)")
+    return t, float(step)
+
+
+def road_bandwidth_cycles_per_m(road) -> float:
+    """Highest spatial frequency a road contains [cycle/m] (for the time-step check)."""
+    for attribute in ("max_spatial_frequency_cycles_per_m",):
+        value = getattr(road, attribute, None)
+        if value is not None:
+            return float(value)
+    if hasattr(road, "wavelength_m"):
+        return 1.0 / float(road.wavelength_m)
+    spectrum = getattr(road, "spectrum", None)
+    if spectrum is not None and hasattr(spectrum, "n_max_cycles_per_m"):
+        return float(spectrum.n_max_cycles_per_m)
+    if hasattr(road, "spacing_m"):
+        return 0.5 / float(road.spacing_m)
+    return 0.0
+
+
+@dataclass(frozen=True)
+class WheelInputs:
+    """Road displacement and rate under each wheel, sampled on a uniform time grid.
+
+    Attributes
+    ----------
+    time_s : ndarray, shape (N,)
+    step_s : float
+    displacement_m : ndarray, shape (N, n_corners)
+    rate_m_per_s : ndarray, shape (N, n_corners)
+    front_axle_position_m : ndarray, shape (N,)
+        Road position of the front axle.
+    speed_m_per_s : ndarray, shape (N,)
+    corner_names : tuple of str
+    """
+
+    time_s: np.ndarray
+    step_s: float
+    displacement_m: np.ndarray
+    rate_m_per_s: np.ndarray
+    front_axle_position_m: np.ndarray
+    speed_m_per_s: np.ndarray
+    corner_names: tuple
+
+    #: Groups of corners known to share identical inputs (same track and position), or
+    #: None when not known; lets the simulator merge them without comparing arrays.
+    identical_groups: tuple | None = None
+
+    @classmethod
+    def allocate(cls, n_samples: int, n_corners: int) -> np.ndarray:
+        """One (N, 2 n_corners) buffer whose halves become displacement and rate (views).
+
+        Column-major, so each wheel's series is written and read contiguously.
+        """
+        return np.empty((n_samples, 2 * n_corners), order="F")
+
+    @property
+    def stacked(self) -> np.ndarray:
+        """The model input u = [y, y'] per sample, shape (N, 2 n_corners)."""
+        base = self.displacement_m.base
+        if (base is not None and base is self.rate_m_per_s.base
+                and base.shape == (self.displacement_m.shape[0], 2 * self.displacement_m.shape[1])):
+            return base  # the buffer from allocate(), no copy
+        return np.hstack([self.displacement_m, self.rate_m_per_s])
+
+
+#: Samples per period required of the highest road frequency and the fastest mode.
+MIN_SAMPLES_PER_PERIOD = 8
+
+
+def _check_step(model: SuspensionModel, step_s: float, road_hz: float) -> None:
+    from regensus.model.modal import modal_analysis
+
+    mechanical_hz = max(m.natural_frequency_hz for m in modal_analysis(model).oscillatory_modes)
+    for label, f in (("the road content", road_hz),
+                     (f"the {model.name} model's fastest mechanical mode", mechanical_hz)):
+        if f > 0 and step_s * f * MIN_SAMPLES_PER_PERIOD > 1.0:
+            suggest = 1.0 / (20.0 * f)
+            raise InputError(
+                f"time step {step_s:g} s is too coarse for {label} at {f:.4g} Hz "
+                f"(needs at least {MIN_SAMPLES_PER_PERIOD} samples per period, step <= "
+                f"{1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s); use a step of {suggest:.3g} s or less")
+
+
+def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | None = None,
+                 check_step: bool = True, origin_s: float | None = None) -> WheelInputs:
+    """Sample each wheel's road input along a drive.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        Gives the corners, their distance behind the front axle and their track.
+    road : Road
+        Any road of :mod:`regensus.excitation.roads` (``evaluate(position_m, track)``, ``length_m``).
+    speed : float or SpeedProfile
+        Constant speed [m/s] or a speed trace (e.g. a driving cycle).
+    time_s : array_like
+        Uniform, strictly increasing sample times [s].
+    start_m : float, optional
+        Road position of the front axle at t = 0; default the largest distance of a wheel
+        behind the front axle (the rear axle starts at the road origin).
+    check_step : bool
+        Reject a step too coarse for the road content or the fastest mechanical mode.
+    origin_s : float, optional
+        The time at which the front axle is at `start_m` (default the first sample; a
+        chunk of a longer drive passes the drive's start).
+    """
+    t, step = check_time_grid(time_s)
+    profile = as_speed_profile(speed)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    if not math.isfinite(offset):
+        raise InputError(f"start_m = {start_m!r}: must be finite")
+    travelled = np.asarray(profile.position_at(t), dtype=float)
+    v = np.asarray(profile.speed_at(t), dtype=float)
+    if np.any(v < 0) or not np.all(np.isfinite(v)):
+        raise InputError("speed: must be finite and >= 0 at every sample")
+    origin = t[:1] if origin_s is None else np.array([float(origin_s)])
+    front = offset + travelled - float(profile.position_at(origin)[0])
+    length = float(getattr(road, "length_m", math.inf))
+    rear_start = front[0] - max(c.behind_front_axle_m for c in model.corners)
+    if rear_start < 0:
+        raise InputError(f"start_m = {offset:g} m: puts a wheel before the road's start "
+                         f"(position {rear_start:g} m)")
+    if front[-1] > length:
+        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
+                         f"axle reaches {front[-1]:g} m")
+    if check_step:
+        _check_step(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
+    nc = model.n_corners
+    buffer = WheelInputs.allocate(t.size, nc)
+    y, rate = buffer[:, :nc], buffer[:, nc:]
+    cache = {}
+    for i, corner in enumerate(model.corners):
+        key = (corner.behind_front_axle_m, corner.track if getattr(road, "n_tracks", 1) > 1 else 0)
+        if key not in cache:
+            z, slope = road.evaluate(front - corner.behind_front_axle_m, key[1])
+            cache[key] = (np.asarray(z, dtype=float), np.asarray(slope, dtype=float) * v)
+        y[:, i], rate[:, i] = cache[key]
+    return WheelInputs(t, step, y, rate, front, v, model.corner_names,
+                       _groups(model, getattr(road, "n_tracks", 1)))
+
+
+def _groups(model: SuspensionModel, n_tracks: int) -> tuple:
+    """Corners that see the same road point at all times (same position and track)."""
+    groups: dict = {}
+    for i, corner in enumerate(model.corners):
+        key = (corner.behind_front_axle_m, corner.track if n_tracks > 1 else 0)
+        groups.setdefault(key, []).append(i)
+    return tuple(tuple(g) for g in groups.values())
+
+
+@dataclass(frozen=True)
+class HarmonicWheelInputs:
+    """Steady harmonic wheel inputs of a sine road at constant speed.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Excitation frequency v / wavelength [Hz].
+    amplitudes_m : ndarray, complex, shape (n_corners,)
+        y_j(t) = Re(amplitudes_m[j] e^{i 2 pi f t}).
+    """
+
+    frequency_hz: float
+    amplitudes_m: np.ndarray
+
+
+def harmonic_wheel_inputs(model: SuspensionModel, road, speed_m_per_s: float,
+                          start_m: float | None = None) -> HarmonicWheelInputs:
+    """The complex wheel amplitudes that a :class:`~regensus.excitation.roads.SineRoad` gives at a speed.
+
+    The same geometry as :func:`wheel_inputs` (start position, delays behind the front
+    axle), written as phasors: z(s) = A sin(2 pi s / lambda + phi) at s = s0 + v t - d is
+    Re(-i A e^{i (2 pi (s0 - d) / lambda + phi)} e^{i 2 pi (v / lambda) t}).
+    """
+    for attribute in ("amplitude_m", "wavelength_m"):
+        if not hasattr(road, attribute):
+            raise InputError("harmonic wheel inputs need a sine road (amplitude_m, wavelength_m)")
+    v = float(ConstantSpeed(float(speed_m_per_s)).speed_m_per_s)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    phase0 = float(getattr(road, "phase_rad", 0.0))
+    k = 2 * np.pi / road.wavelength_m
+    delays = np.array([c.behind_front_axle_m for c in model.corners])
+    amplitudes = -1j * road.amplitude_m * np.exp(1j * (k * (offset - delays) + phase0))
+    return HarmonicWheelInputs(v / road.wavelength_m, amplitudes)
+
+
+class DriveSampler:
+    """Wheel inputs of many road realizations along one fixed drive, fast.
+
+    The drive (time grid, speed, start position) fixes where each wheel is on the road at
+    every sample, so the interpolation weights are computed once per distance behind the
+    front axle; each realization then costs a few array operations
+    (:class:`regensus.excitation.roads.HermiteWeights`). The inputs equal those of
+    :func:`wheel_inputs` with the same arguments.
+
+    Parameters
+    ----------
+    time_s : array_like
+        Uniform sample times [s].
+    speed : float or SpeedProfile
+    spacing_m : float
+        Grid spacing of the road profiles that will be sampled [m].
+    n_points : int
+        Their number of grid points (a longer profile is accepted).
+    start_m : float
+        Road position of the front axle at t = 0 [m]; give every model the same start so
+        their front wheels meet the same road.
+    """
+
+    def __init__(self, time_s, speed, spacing_m: float, n_points: int, start_m: float) -> None:
+        from regensus.excitation.roads import HermiteWeights
+
+        self.time_s, self.step_s = check_time_grid(time_s)
+        profile = as_speed_profile(speed)
+        self.speed_m_per_s = np.asarray(profile.speed_at(self.time_s), dtype=float)
+        travelled = np.asarray(profile.position_at(self.time_s), dtype=float)
+        self.front_axle_position_m = float(start_m) + travelled - travelled[0]
+        self.spacing_m = float(spacing_m)
+        self.n_points = int(n_points)
+        length = self.spacing_m * (self.n_points - 1)
+        if self.front_axle_position_m[-1] > length:
+            raise InputError(f"road of {length:g} m is shorter than the distance driven: the "
+                             f"front axle reaches {self.front_axle_position_m[-1]:g} m")
+        self._weights_type = HermiteWeights
+        self._weights: dict[float, object] = {}
+        self._buffers: dict = {}
+        self._work: dict = {}
+
+    def _weights_for(self, behind_m: float):
+        if behind_m not in self._weights:
+            position = self.front_axle_position_m - behind_m
+            if position[0] < 0:
+                raise InputError(f"start position puts a wheel {behind_m:g} m behind the front "
+                                 f"axle before the road's start")
+            self._weights[behind_m] = self._weights_type.at(position, self.spacing_m, self.n_points)
+        return self._weights[behind_m]
+
+    def inputs(self, model: SuspensionModel, road, cache: dict | None = None,
+               reuse_buffers: bool = False) -> WheelInputs:
+        """Wheel inputs of `model` on `road` (a profile on this sampler's grid).
+
+        Pass the same `cache` dict for several models on the same road to evaluate each
+        wheel position only once. With `reuse_buffers` the returned arrays live in buffers
+        this sampler overwrites on its next call for the same model (a Monte Carlo loop
+        consumes them at once; fresh large arrays cost page faults every realization).
+        """
+        if abs(road.spacing_m - self.spacing_m) > 1e-12 * self.spacing_m or road.n_points < self.n_points:
+            raise InputError(f"road grid ({road.spacing_m:g} m x {road.n_points}) differs from the "
+                             f"sampler's ({self.spacing_m:g} m x {self.n_points})")
+        nc = model.n_corners
+        if reuse_buffers:
+            key = (model.name, nc)
+            if key not in self._buffers:
+                self._buffers[key] = WheelInputs.allocate(self.time_s.size, nc)
+            buffer = self._buffers[key]
+        else:
+            buffer = WheelInputs.allocate(self.time_s.size, nc)
+        y, rate = buffer[:, :nc], buffer[:, nc:]
+        cache = {} if cache is None else cache
+        for i, corner in enumerate(model.corners):
+            row = corner.track if road.n_tracks == 2 else 0
+            key = (corner.behind_front_axle_m, row)
+            if key in cache:
+                z, r = cache[key]
+                y[:, i] = z
+                rate[:, i] = r
+                continue
+            self._weights_for(corner.behind_front_axle_m).apply(
+                road.elevation_m[row], road.slope[row], out_elevation=y[:, i],
+                out_slope=rate[:, i], work=self._work)
+            rate[:, i] *= self.speed_m_per_s
+            cache[key] = (y[:, i], rate[:, i])
+        return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
+                           self.speed_m_per_s, model.corner_names, _groups(model, road.n_tracks))
+
+
+def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n_samples: int,
+                           start_m: float | None = None):
+    """``u(start, stop)``: the stacked wheel inputs of samples ``start .. stop - 1`` of a drive.
+
+    The drive starts at t = 0 with the front axle at `start_m`. The road's length is checked
+    once for the whole drive; each chunk is then evaluated by :func:`wheel_inputs` (the
+    step check on the first chunk), so a long drive is never held in memory.
+    """
+    profile = as_speed_profile(speed)
+    offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
+    end = np.array([0.0, step_s * (n_samples - 1)])
+    travelled = np.asarray(profile.position_at(end), dtype=float)
+    front_end = offset + travelled[1] - travelled[0]
+    length = float(getattr(road, "length_m", math.inf))
+    if front_end > length:
+        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
+                         f"axle reaches {front_end:g} m")
+
+    def u(start: int, stop: int) -> np.ndarray:
+        # wheel_inputs needs two samples for its grid check; evaluate one extra if needed.
+        t = step_s * np.arange(start, max(stop, start + 2))
+        inputs = wheel_inputs(model, road, profile, t, offset, check_step=(start == 0), origin_s=0.0)
+        return inputs.stacked[:stop - start]
+
+    return u

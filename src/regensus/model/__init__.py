@@ -1,0 +1,1 @@
+"""Model assembly: the equations of motion of the quarter, half and full models, and their modes."""

@@ -1,0 +1,1 @@
+"""Outputs: files, plots, the paper's figures, claims, the reproduction report."""

@@ -1,0 +1,147 @@
+"""Writing results: CSV tables, JSON and figures, each written then renamed into place.
+
+A run that is interrupted never leaves a half-written file under its final name.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from regensus.atomic import atomic_write_bytes, atomic_write_text
+from regensus.errors import InputError
+
+
+__all__ = [
+    "check_output_dir",
+    "prepare_output_dir",
+    "atomic_write_text",
+    "atomic_write_bytes",
+    "write_csv",
+    "read_csv",
+    "write_json",
+    "save_figure",
+    "to_jsonable",
+]
+
+
+def check_output_dir(path: str | Path) -> Path:
+    """Check, without creating anything, that `path` is or can become a writable directory.
+
+    Raises
+    ------
+    InputError
+        If `path` is an existing file, or it (or the nearest existing parent it would be
+        created in) is not a writable directory.
+    """
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: exists and is not a directory")
+    probe = out
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if not probe.is_dir():
+        raise InputError(f"--out {out}: cannot be created, {probe} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        what = "directory is not writable" if probe == out else f"cannot be created in {probe}"
+        raise InputError(f"--out {out}: {what} (permission denied)")
+    return out
+
+
+def prepare_output_dir(path: str | Path) -> Path:
+    """Create `path` if needed and check that files can be written there.
+
+    Raises
+    ------
+    InputError
+        If `path` is an existing file, cannot be created, or is not writable.
+    """
+    out = check_output_dir(path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot create the directory ({exc.strerror})") from None
+    try:
+        with tempfile.NamedTemporaryFile(dir=out, prefix=".write-test-"):
+            pass
+    except OSError as exc:
+        raise InputError(f"--out {out}: directory is not writable ({exc.strerror})") from None
+    return out
+
+
+def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment: str | None = None) -> Path:
+    """Write equal-length columns as CSV (header row of column names), atomically.
+
+    A `header_comment` is written first as ``# ...`` lines (units, provenance).
+    """
+    names = list(columns)
+    arrays = [list(np.asarray(columns[name]).ravel()) for name in names]
+    lengths = {len(a) for a in arrays}
+    if len(lengths) > 1:
+        raise InputError(f"CSV {path}: columns of unequal length {sorted(lengths)}")
+    buffer = io.StringIO()
+    if header_comment:
+        for line in header_comment.splitlines():
+            buffer.write(f"# {line}\n")
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(names)
+    for row in zip(*arrays):
+        writer.writerow([_cell(v) for v in row])
+    return atomic_write_text(path, buffer.getvalue())
+
+
+def _cell(value) -> str:
+    if isinstance(value, (float, np.floating)):
+        return repr(float(value))
+    return str(value)
+
+
+def read_csv(path: str | Path) -> dict[str, list[str]]:
+    """Read a CSV written by :func:`write_csv` (``#`` lines skipped) into columns of strings."""
+    with open(path, newline="", encoding="utf-8") as handle:
+        rows = [row for row in csv.reader(line for line in handle if not line.startswith("#"))]
+    header, body = rows[0], rows[1:]
+    return {name: [row[i] for row in body] for i, name in enumerate(header)}
+
+
+def to_jsonable(value):
+    """Convert numpy arrays/scalars (recursively) to JSON types; NaN/inf become None."""
+    if isinstance(value, Mapping):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, (np.floating, float)):
+        value = float(value)
+        return value if math.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def write_json(path: str | Path, data) -> Path:
+    """Write `data` as indented JSON, atomically."""
+    return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
+
+
+def save_figure(figure, path: str | Path, **kwargs) -> Path:
+    """Save a matplotlib figure atomically; the format follows the file suffix."""
+    target = Path(path)
+    buffer = io.BytesIO()
+    kwargs.setdefault("dpi", 120)
+    kwargs.setdefault("bbox_inches", "tight")
+    figure.savefig(buffer, format=target.suffix.lstrip(".") or "png", **kwargs)
+    return atomic_write_bytes(target, buffer.getvalue())

@@ -1,0 +1,139 @@
+"""The self-contained HTML report of a reproduction run (images embedded, no network)."""
+
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+
+from regensus.output.files import atomic_write_text
+
+__all__ = ["PARAMETER_READINGS", "render_report", "write_report"]
+
+#: Where the parameters used differ from the paper's printed values, and why.
+PARAMETER_READINGS = [
+    ("harvester.flywheel_inertia_kg_m2", "missing from Table 2", "6.8e-3 kg m^2",
+     "Named in Eq. (3) but not printed; this value puts the quarter model's main power peak at the "
+     "8.6 Hz the paper reports (regensus calibrate --target-peak-hz 8.6 recovers 6.796e-3)."),
+    ("harvester.sun_inertia_kg_m2", "2.4E-7E-6 kg m^2 (damaged)", "2.4e-7 kg m^2",
+     "The printed value is garbled; the first mantissa and exponent are read."),
+    ("harvester.loss_damping_n_s_per_m", "100 N s/m in Table 2; Eq. (3) gives 16.2 N s/m",
+     "100 N s/m, a damper in parallel with the shock",
+     "The appendices add c_L to the shock damping and apply the electromagnetic force separately; "
+     "Eq. (3)'s value is available with --set harvester.loss_damping_n_s_per_m=eq3."),
+    ("circuit equation", "Appendix A: stroke displacement on the right side", "stroke velocity",
+     "An EMF is proportional to speed; Eqs. (6) and (8) have the velocity."),
+    ("quarter / half body", "not printed", "quarter: 1/4 of the body mass; half: 1/2 of the mass and "
+     "of the pitch inertia", "So that a full model with equal left and right inputs is exactly two half "
+     "models."),
+    ("COG positions a, b, c", "'shifted by 50 %'", "half the distance from the centre to the right "
+     "track (a), to the front axle (b), both (c)", "a: l_r = 0.35, l_l = 1.05 m; b: l_f = 0.8, "
+     "l_b = 2.4 m; inertias about the COG unchanged."),
+]
+
+_CSS = """
+body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}
+h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
+table{border-collapse:collapse;margin:1em 0;font-size:.9em;width:100%}
+th,td{border:1px solid #bbb;padding:.35em .5em;text-align:left;vertical-align:top}
+th{background:#f0f0f0}figure{margin:1.5em 0;text-align:center}
+figure img{max-width:100%;height:auto;border:1px solid #ddd}
+figcaption{font-size:.9em;color:#444;margin-top:.4em;text-align:left}
+.holds{background:#dff3df}.partly{background:#fff3cd}.fails{background:#f8d7da}
+code{background:#f4f4f4;padding:0 .2em}
+"""
+
+_VERDICT_CLASS = {"holds": "holds", "partly": "partly", "does not hold": "fails"}
+
+#: Inline, no network: once the page has loaded, records on <body> how many images decoded
+#: (``data-images-loaded``) of how many (``data-images-total``), for tests in a headless browser.
+_IMAGE_CHECK_SCRIPT = (
+    "<script>window.addEventListener('load',function(){var im=document.images,n=0;"
+    "for(var k=0;k<im.length;k++){if(im[k].complete&&im[k].naturalWidth>0){n++;}}"
+    "document.body.dataset.imagesLoaded=n;document.body.dataset.imagesTotal=im.length;});</script>")
+
+
+def _n(count: int, one: str, many: str) -> str:
+    return f"{count} {one if count == 1 else many}"
+
+
+def _e(text) -> str:
+    return html.escape(str(text))
+
+
+def _image(path: Path) -> str:
+    data = base64.b64encode(Path(path).read_bytes()).decode("ascii")
+    return f'<img alt="{_e(Path(path).name)}" src="data:image/png;base64,{data}">'
+
+
+def _table(headers, rows) -> str:
+    head = "".join(f"<th>{_e(h)}</th>" for h in headers)
+    body = "".join("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def render_report(parameters, figures, claims, run_info) -> str:
+    """The report as an HTML string.
+
+    Parameters
+    ----------
+    parameters : ParameterSet
+    figures : list of FigureOutput
+    claims : list of Claim
+    run_info : dict
+        Command, seed, realizations, versions, run time.
+    """
+    p = parameters.to_dict()
+    parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+             f"<title>regensus: reproduction report</title><style>{_CSS}</style></head><body>"]
+    parts.append("<h1>Regenerative shock absorbers on quarter, half and full vehicle models: "
+                 "reproduction report</h1>")
+    counts = {v: sum(c.verdict == v for c in claims) for v in ("holds", "partly", "does not hold")}
+    parts.append(
+        f"<p>This page was written by <code>{_e(run_info['command'])}</code>. It reruns every analysis "
+        f"of the paper with the baseline parameters and checks the paper's statements about its "
+        f"(lost) figures against the numbers computed here: {_n(counts['holds'], 'claim holds', 'claims hold')}, "
+        f"{_n(counts['partly'], 'holds', 'hold')} in part, "
+        f"{_n(counts['does not hold'], 'does not hold', 'do not hold')}. Where the model "
+        f"disagrees with the paper the claims table says so and gives the likely reason.</p>")
+    parts.append(_table(["run", "value"], [[k, _fmt(v)] for k, v in run_info.items()]))
+
+    parts.append("<h2>Claims of the paper, tested</h2>")
+    parts.append("<p>Each verdict is computed from this run's numbers by the rule given in its row.</p>")
+    rows = []
+    for c in claims:
+        css = _VERDICT_CLASS[c.verdict]
+        rows.append(f"<tr><td>{_e(c.claim)}</td><td>{_e(c.quantity)}</td><td>{_e(c.measured)}</td>"
+                    f"<td>{_e(c.rule)}</td><td class='{css}'><b>{_e(c.verdict)}</b></td>"
+                    f"<td>{_e(c.explanation)}</td></tr>")
+    parts.append("<table id='claims'><thead><tr><th>claim (paper)</th><th>quantity</th>"
+                 "<th>measured here</th><th>rule</th><th>verdict</th><th>why it differs / note</th>"
+                 "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
+
+    parts.append("<h2>Figures</h2>")
+    for fig in figures:
+        parts.append(f"<figure id='fig{fig.number}'>{_image(fig.png)}<figcaption>{_e(fig.caption)} "
+                     f"Data: <code>{_e(fig.csv.name)}</code>.</figcaption></figure>")
+
+    parts.append("<h2>Parameters used</h2>")
+    parts.append("<h3>Readings that differ from the paper's printed values</h3>")
+    parts.append(_table(["parameter", "paper", "used here", "why"], PARAMETER_READINGS))
+    for section in ("vehicle", "harvester", "derived"):
+        parts.append(f"<h3>{_e(section)}</h3>")
+        parts.append(_table(["name", "value"], [[k, _fmt(v)] for k, v in p[section].items()]))
+    parts.append("<p>Powers are each model's own total; figures and comparisons with the full "
+                 "vehicle multiply the quarter model by 4 and the half model by 2, as the paper does.</p>")
+    parts.append(_IMAGE_CHECK_SCRIPT)
+    parts.append("</body></html>\n")
+    return "".join(parts)
+
+
+def write_report(path, parameters, figures, claims, run_info) -> Path:
+    """Render and write the report atomically."""
+    return atomic_write_text(path, render_report(parameters, figures, claims, run_info))

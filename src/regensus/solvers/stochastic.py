@@ -1,0 +1,120 @@
+"""Expected harvested power on a random road at constant speed, without simulation.
+
+At speed v a wheel d behind the front axle on track k sees y(t) = z_k(v t - d). With the
+one-sided spatial PSD Gd(n) of the road, the inputs' one-sided temporal cross spectra are
+
+    G_jl(f) = coh_jl(n) Gd(n) / v * exp(-i 2 pi n (d_j - d_l)),   n = f / v,
+
+with coh = 1 for wheels on the same track and the isotropic coherency rho(n) between the
+left and right tracks. With H(f) the coil current per unit road displacement
+(:func:`regensus.solvers.frequency.current_transfer`), the mean harvested power of RSA i is
+
+    E[P_i] = R_e integral_0^inf sum_jl H_ij(f) G_jl(f) conj(H_il(f)) df,
+
+integrated here over the road's band in spatial frequency (df = v dn).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import simpson
+
+from regensus.errors import InputError
+from regensus.solvers.frequency import current_transfer
+from regensus.model.assembly import SuspensionModel
+from regensus.excitation.roads import RoadSpectrum, isotropic_coherency
+
+__all__ = ["ExpectedPower", "expected_power", "expected_total_power_vs_speed"]
+
+
+@dataclass(frozen=True)
+class ExpectedPower:
+    """Expected (mean) harvested power at one constant speed.
+
+    Attributes
+    ----------
+    model_name : str
+    speed_m_per_s : float
+    per_rsa_w : dict of str to float
+        Mean harvested power of each RSA [W].
+    total_w : float
+        Their sum [W] (the model's own total, not scaled to a vehicle).
+    """
+
+    model_name: str
+    speed_m_per_s: float
+    per_rsa_w: dict
+    total_w: float
+
+
+def _spatial_grid(spectrum: RoadSpectrum, points: int) -> np.ndarray:
+    # Log spacing resolves both the body modes (low n) and the wheel hop (high n).
+    return np.geomspace(spectrum.n_min_cycles_per_m, spectrum.n_max_cycles_per_m, points)
+
+
+def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
+                   n_tracks: int = 1, track_width_m: float | None = None,
+                   points: int = 4001) -> ExpectedPower:
+    """Expected harvested power of each RSA at a constant speed.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+    spectrum : RoadSpectrum
+        The road's displacement PSD and band.
+    speed_m_per_s : float
+        Constant speed, >= 0 (0 gives no power).
+    n_tracks : {1, 2}
+        1: left and right tracks identical (the paper); 2: correlated by the isotropic
+        coherency over `track_width_m`.
+    track_width_m : float, optional
+        Separation of the tracks; default the vehicle's track width.
+    points : int
+        Integration points over the band (log-spaced, Simpson's rule).
+    """
+    v = float(speed_m_per_s)
+    if not np.isfinite(v) or v < 0:
+        raise InputError(f"speed = {speed_m_per_s!r} m/s: must be finite and >= 0")
+    if n_tracks not in (1, 2):
+        raise InputError(f"n_tracks = {n_tracks!r}: must be 1 or 2")
+    names = model.corner_names
+    if v == 0:
+        return ExpectedPower(model.name, 0.0, {c: 0.0 for c in names}, 0.0)
+    n = _spatial_grid(spectrum, points)
+    with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked below
+        per_rsa = _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m)
+    if not np.all(np.isfinite(per_rsa)):
+        raise InputError(f"expected power at {v:g} m/s over {spectrum.n_min_cycles_per_m:g} to "
+                         f"{spectrum.n_max_cycles_per_m:g} cycle/m is not finite: speed or band "
+                         f"out of range")
+    return ExpectedPower(model.name, v, {c: float(p) for c, p in zip(names, per_rsa)},
+                         float(per_rsa.sum()))
+
+
+def _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m) -> np.ndarray:
+    H = current_transfer(model, v * n)  # (nf, rsa, wheel) [A/m]
+    delays = np.array([c.behind_front_axle_m for c in model.corners])
+    phase = np.exp(-2j * np.pi * n[:, None] * delays[None, :])  # (nf, wheel)
+    G = spectrum.psd(n) / v  # temporal PSD per Hz at f = v n
+    if n_tracks == 1:
+        coupling = np.ones((n.size, model.n_corners, model.n_corners))
+    else:
+        width = model.vehicle.track_width_m if track_width_m is None else float(track_width_m)
+        rho = isotropic_coherency(n, width, spectrum.waviness)
+        tracks = np.array([c.track for c in model.corners])
+        same = tracks[:, None] == tracks[None, :]
+        coupling = np.where(same[None], 1.0, rho[:, None, None])
+    # Cross spectrum of the wheel inputs, (nf, j, l).
+    cross = coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
+    integrand = np.real(np.einsum("fij,fjl,fil->fi", H, cross, np.conj(H)))
+    mean_square_current = simpson(integrand * v, x=n, axis=0)
+    return model.harvester.load_resistance_ohm * mean_square_current
+
+
+def expected_total_power_vs_speed(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m_per_s,
+                                  n_tracks: int = 1, points: int = 2001) -> np.ndarray:
+    """Expected total harvested power [W] at each of several constant speeds."""
+    return np.array([expected_power(model, spectrum, float(v), n_tracks, points=points).total_w
+                     for v in np.atleast_1d(speeds_m_per_s)])

@@ -1,0 +1,298 @@
+"""Tests of the random-road CLI commands: ``regensus road``, ``cycle`` and ``figure``."""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import regensus.cli.progress
+from regensus.cli import main
+from regensus.model.assembly import build_model
+from regensus.excitation.roads import RoadSpectrum
+from regensus.solvers.stochastic import expected_power
+from regensus.studies.cycle import run_cycle_study
+
+from cli_helpers import PNG_MAGIC, run, run_json
+
+MODELS = ("quarter", "half", "full")
+
+
+def assert_one_error_line(capsys, *args, contains=()):
+    code, out, err = run(capsys, *args)
+    assert code != 0, (args, out)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("regensus: error: "), err
+    assert "Traceback" not in err and "Traceback" not in out
+    for text in (contains,) if isinstance(contains, str) else contains:
+        assert text in lines[0], (text, lines[0])
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def cycle_csv(tmp_path_factory):
+    path = tmp_path_factory.mktemp("cli_cycles") / "short.csv"
+    rows = [(0, 0), (1, 0), (4, 8), (10, 8), (13, 0), (15, 0), (18, 10), (25, 10), (28, 0)]
+    path.write_text("time_s,speed_m_per_s\n" + "".join(f"{t},{v}\n" for t, v in rows),
+                    encoding="utf-8")
+    return path
+
+
+@pytest.fixture
+def slow_clock(monkeypatch):
+    """Every reading of the progress bar's clock is 100 s later: the bar always shows."""
+    ticks = itertools.count()
+
+    class Clock:
+        @staticmethod
+        def monotonic():
+            return 100.0 * next(ticks)
+
+    monkeypatch.setattr(regensus.cli.progress, "time", Clock)
+
+
+# --------------------------------------------------------------------------------------------
+# road
+# --------------------------------------------------------------------------------------------
+
+
+def test_road_expected_json(capsys):
+    data = run_json(capsys, "road", "--model", "all", "--road-class", "C", "--speed", "20")
+    assert data["road_class"] == "C" and data["speed_m_per_s"] == 20.0 and data["tracks"] == 1
+    spectrum = RoadSpectrum.from_class("C")
+    for name in MODELS:
+        entry = data[name]
+        want = expected_power(build_model(name), spectrum, 20.0)
+        assert entry["expected_total_power_w"] == pytest.approx(want.total_w, rel=1e-12)
+        assert entry["expected_power_per_rsa_w"] == pytest.approx(want.per_rsa_w, rel=1e-12)
+        assert "mean_total_power_w" not in entry
+    assert data["full"]["expected_total_power_w"] == pytest.approx(
+        2 * data["half"]["expected_total_power_w"], rel=1e-12)
+    assert {name: data[name]["vehicle_scale"] for name in MODELS} == {"quarter": 4, "half": 2, "full": 1}
+
+
+def test_road_band_and_class_options(capsys):
+    a = run_json(capsys, "road", "--model", "quarter", "--road-class", "a", "--speed", "20")
+    e = run_json(capsys, "road", "--model", "quarter", "--road-class", "E", "--speed", "20")
+    assert e["quarter"]["expected_total_power_w"] == pytest.approx(
+        256 * a["quarter"]["expected_total_power_w"], rel=1e-12)
+    narrow = run_json(capsys, "road", "--model", "quarter", "--speed", "20", "--n-min", "0.05",
+                      "--n-max", "1.0")
+    want = expected_power(build_model("quarter"), RoadSpectrum.from_class(
+        "C", n_min_cycles_per_m=0.05, n_max_cycles_per_m=1.0), 20.0).total_w
+    assert narrow["quarter"]["expected_total_power_w"] == pytest.approx(want, rel=1e-12)
+    two = run_json(capsys, "road", "--model", "full", "--tracks", "2")
+    assert two["tracks"] == 2
+    assert two["full"]["expected_total_power_w"] == pytest.approx(
+        expected_power(build_model("full"), RoadSpectrum.from_class("C"), 20.0, n_tracks=2).total_w,
+        rel=1e-12)
+
+
+def test_road_monte_carlo_json(capsys):
+    data = run_json(capsys, "road", "--model", "all", "--road-class", "C", "--speed", "20",
+                    "--realizations", "4", "--seed", "3", "--duration", "10")
+    assert data["realizations"] == 4 and data["seed"] == 3
+    assert data["duration_s"] == pytest.approx(10.0, abs=2e-3)
+    for name in MODELS:
+        entry = data[name]
+        assert len(entry["realizations_w"]) == 4
+        assert entry["ci_low_w"] < entry["mean_total_power_w"] < entry["ci_high_w"]
+        assert entry["mean_total_power_w"] == pytest.approx(np.mean(entry["realizations_w"]), rel=1e-12)
+        assert entry["confidence"] == 0.99
+        assert entry["expected_total_power_w"] > 0
+    assert np.allclose(data["full"]["realizations_w"], 2 * np.array(data["half"]["realizations_w"]),
+                       rtol=1e-9)
+
+
+def test_road_progress_bar_silent_with_json(capsys, slow_clock):
+    args = ("road", "--model", "quarter", "--realizations", "3", "--duration", "2")
+    code, out, err = run(capsys, *args)
+    assert code == 0 and "realizations" in err and "[" in err  # the bar shows without --json
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0 and err == ""
+    json.loads(out)
+    code, out, err = run(capsys, *args, "--quiet")
+    assert code == 0 and err == ""
+
+
+def test_road_text_and_out(capsys, tmp_path):
+    code, out, err = run(capsys, "road", "--model", "half", "--out", tmp_path / "o")
+    assert code == 0 and err == ""
+    assert "half" in out and "expected" in out
+    saved = json.loads((tmp_path / "o" / "road.json").read_text())
+    assert saved["half"]["expected_total_power_w"] > 0
+
+
+# --------------------------------------------------------------------------------------------
+# cycle
+# --------------------------------------------------------------------------------------------
+
+
+def test_cycle_json(capsys, cycle_csv, slow_clock):
+    data = run_json(capsys, "cycle", "--model", "all", "--cycle", cycle_csv, "--road-class", "A",
+                    "--realizations", "3", "--seed", "1", "--confidence", "0.99")
+    assert data["cycle"] == "short" and data["road_class"] == "A"
+    assert data["realizations"] == 3 and data["seed"] == 1 and data["confidence"] == 0.99
+    assert data["duration_s"] == 28.0 and data["moving_time_s"] == 25.0
+    study = run_cycle_study(cycles=[cycle_csv], road_classes=("A",), realizations=3, seed=1,
+                            confidence=0.99, workers=1)
+    for name in MODELS:
+        entry = data[name]
+        for key in ("mean_total_power_w", "ci_low_w", "ci_high_w", "confidence", "realizations_w",
+                    "expected_total_power_w", "vehicle_scale"):
+            assert key in entry, key
+        assert len(entry["realizations_w"]) == 3
+        assert entry["confidence"] == 0.99
+        assert entry["ci_low_w"] < entry["mean_total_power_w"] < entry["ci_high_w"]
+        assert entry["vehicle_scale"] == {"quarter": 4, "half": 2, "full": 1}[name]
+        # The same numbers as the library call with the same seed (any worker count).
+        case = study[("A", "short", name)]
+        assert entry["realizations_w"] == case.realizations_w.tolist()
+        assert entry["expected_total_power_w"] == case.expected_total_power_w
+
+
+def test_cycle_text_and_out(capsys, cycle_csv, tmp_path):
+    out_dir = tmp_path / "c"
+    code, out, err = run(capsys, "cycle", "--model", "quarter", "--cycle", cycle_csv,
+                         "--realizations", "2", "--quiet", "--out", out_dir)
+    assert code == 0 and err == "", err
+    assert "quarter" in out and "CI" in out
+    assert json.loads((out_dir / "cycle.json").read_text())["quarter"]["realizations"] == 2
+    with open(out_dir / "cycle_realizations.csv", newline="") as handle:
+        rows = list(csv.reader(line for line in handle if not line.startswith("#")))
+    assert rows[0] == ["realization", "quarter_total_power_w", "quarter_moving_power_w"]
+    assert len(rows) == 3 and all(float(x) > 0 for x in rows[1][1:])
+
+
+# --------------------------------------------------------------------------------------------
+# figure
+# --------------------------------------------------------------------------------------------
+
+
+def test_figure_15_files(capsys, tmp_path):
+    out_dir = tmp_path / "figs"
+    data = run_json(capsys, "figure", "15", "--out", out_dir)
+    assert set(data["figures"]) == {"15"}
+    for suffix in ("png", "svg", "csv"):
+        path = out_dir / f"fig15.{suffix}"
+        assert path.is_file() and path.stat().st_size > 0
+        assert Path(data["figures"]["15"][suffix]) == path
+    assert (out_dir / "fig15.png").read_bytes()[:8] == PNG_MAGIC
+    assert "<svg" in (out_dir / "fig15.svg").read_text()
+    with open(out_dir / "fig15.csv", newline="") as handle:
+        rows = list(csv.reader(line for line in handle if not line.startswith("#")))
+    assert rows[0] == ["cycle", "time_s", "speed_m_per_s"]
+    body = rows[1:]
+    counts = {name: sum(1 for r in body if r[0] == name) for name in ("NEDC", "HWFET", "FTP-75")}
+    assert counts == {"NEDC": 1181, "HWFET": 766, "FTP-75": 1875}
+    assert len(body) == sum(counts.values())
+    speeds = np.array([float(r[2]) for r in body])
+    assert np.all(speeds >= 0) and speeds.max() == pytest.approx(120 / 3.6, rel=1e-12)
+
+
+# --------------------------------------------------------------------------------------------
+# Bad input: one 'regensus: error:' line, non-zero status, no traceback
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["road", "cycle"])
+def test_unknown_road_class(capsys, command, cycle_csv):
+    extra = ("--cycle", cycle_csv, "--realizations", "2") if command == "cycle" else ()
+    assert_one_error_line(capsys, command, "--road-class", "Z", *extra,
+                          contains=("Z", "A, B, C, D, E, F, G, H"))
+
+
+@pytest.mark.parametrize("band", [
+    ("--n-min", "3", "--n-max", "2"),
+    ("--n-min", "1", "--n-max", "1"),
+    ("--n-max", "0.005"),
+    ("--n-min", "0"),
+    ("--n-min", "-0.1"),
+])
+@pytest.mark.parametrize("command", ["road", "cycle"])
+def test_bad_band(capsys, command, band, cycle_csv):
+    extra = ("--cycle", cycle_csv, "--realizations", "2") if command == "cycle" else ()
+    assert_one_error_line(capsys, command, *band, *extra, contains="n_m")
+
+
+@pytest.mark.parametrize("n", ["1", "-1", "-5"])
+def test_road_bad_realizations(capsys, n):
+    assert_one_error_line(capsys, "road", "--realizations", n, contains="realizations")
+
+
+@pytest.mark.parametrize("n", ["0", "1", "-1"])
+def test_cycle_bad_realizations(capsys, cycle_csv, n):
+    assert_one_error_line(capsys, "cycle", "--cycle", cycle_csv, "--realizations", n,
+                          contains="realizations")
+
+
+def test_figure_bad_realizations(capsys, tmp_path):
+    assert_one_error_line(capsys, "figure", "17", "--realizations", "1", "--out", tmp_path,
+                          contains="realizations")
+
+
+@pytest.mark.parametrize("confidence", ["0", "1", "1.5", "-0.5", "nan"])
+def test_bad_confidence(capsys, cycle_csv, confidence):
+    assert_one_error_line(capsys, "road", "--model", "quarter", "--realizations", "2",
+                          "--duration", "1", "--confidence", confidence, contains="confidence")
+    assert_one_error_line(capsys, "cycle", "--cycle", cycle_csv, "--realizations", "2",
+                          "--confidence", confidence, contains="confidence")
+
+
+@pytest.mark.parametrize("speed", ["-1", "nan", "inf"])
+def test_road_bad_speed(capsys, speed):
+    assert_one_error_line(capsys, "road", "--speed", speed, contains="speed")
+
+
+BAD_CSV = {
+    "missing column": ("time_s,velocity\n0,0\n1,1\n", ("line 1", "missing column", "speed_m_per_s")),
+    "negative speed": ("time_s,speed_m_per_s\n0,0\n1,-2\n2,0\n", ("line 3", "column 2", "negative")),
+    "nan speed": ("time_s,speed_m_per_s\n0,0\n1,nan\n2,0\n", ("line 3", "column 2", "not finite")),
+    "inf speed": ("time_s,speed_m_per_s\n0,0\n1,0\n2,inf\n", ("line 4", "column 2", "not finite")),
+    "time goes back": ("time_s,speed_m_per_s\n0,0\n2,1\n1,0\n", ("line 4", "column 1", "increase")),
+    "time repeats": ("time_s,speed_m_per_s\n0,0\n1,1\n1,0\n", ("line 4", "column 1", "increase")),
+    "one row": ("time_s,speed_m_per_s\n0,0\n", ("line", "1 data row", "at least two")),
+    "no rows": ("time_s,speed_m_per_s\n", ("line", "0 data row", "at least two")),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_CSV))
+def test_bad_cycle_csv(capsys, tmp_path, case):
+    text, messages = BAD_CSV[case]
+    path = tmp_path / "bad_cycle.csv"
+    path.write_text(text, encoding="utf-8")
+    line = assert_one_error_line(capsys, "cycle", "--cycle", path, "--realizations", "2",
+                                 contains=messages)
+    assert str(path) in line
+
+
+def test_missing_cycle_file_and_unknown_name(capsys, tmp_path):
+    assert_one_error_line(capsys, "cycle", "--cycle", tmp_path / "nope.csv", contains="not found")
+    assert_one_error_line(capsys, "cycle", "--cycle", "WLTP", contains="NEDC, HWFET, UDDS, FTP-75")
+
+
+@pytest.mark.parametrize("number", ["16", "1", "99"])
+def test_unknown_figure(capsys, tmp_path, number):
+    assert_one_error_line(capsys, "figure", number, "--out", tmp_path, contains=(number, "17"))
+
+
+def test_figure_needs_out(capsys):
+    assert_one_error_line(capsys, "figure", "15", contains="--out")
+
+
+@pytest.mark.parametrize("args", [("road",), ("figure", "15"), ("cycle", "--cycle", "NEDC")])
+def test_out_is_an_existing_file(capsys, tmp_path, args):
+    target = tmp_path / "taken"
+    target.write_text("x")
+    assert_one_error_line(capsys, *args, "--out", target, contains=("--out", "not a directory"))
+    assert target.read_text() == "x"
+
+
+def test_road_rejects_bad_confidence_without_realizations(capsys):
+    assert_one_error_line(capsys, "road", "--model", "quarter", "--confidence", "1.5",
+                          contains="confidence")

@@ -1,0 +1,201 @@
+"""Tests of regensus.studies.montecarlo (seeds, workers, Student-t intervals) and of the Monte Carlo
+check of the expected power in regensus.studies.road."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from regensus.errors import InputError
+from regensus.studies.montecarlo import (
+    check_confidence,
+    check_realizations,
+    confidence_interval,
+    realization_seeds,
+    run_realizations,
+)
+from regensus.studies.road import constant_speed_road_study
+
+# --------------------------------------------------------------------------------------------
+# confidence_interval
+# --------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("confidence", [0.5, 0.9, 0.95, 0.99, 0.999])
+@pytest.mark.parametrize("samples", [
+    [1.0, 2.0, 3.0, 4.0, 5.0],
+    [0.3, 0.31],
+    [2.5, -1.0, 7.25, 3.0, 3.0, 0.125, 9.0, -4.5, 1.0, 1.5, 2.0],
+])
+def test_matches_scipy_t_interval(samples, confidence):
+    x = np.array(samples)
+    ci = confidence_interval(x, confidence)
+    low, high = stats.t.interval(confidence, x.size - 1, loc=x.mean(), scale=stats.sem(x))
+    assert ci.low == pytest.approx(low, rel=1e-12, abs=1e-14)
+    assert ci.high == pytest.approx(high, rel=1e-12, abs=1e-14)
+    assert ci.mean == pytest.approx(x.mean(), rel=1e-15)
+    assert ci.std == pytest.approx(x.std(ddof=1), rel=1e-14)
+    assert ci.n == x.size and ci.confidence == confidence
+    assert ci.low < ci.mean < ci.high
+
+
+def test_known_interval_by_hand():
+    # mean 3, s = sqrt(2.5), t_{0.975, 4} = 2.776445105
+    ci = confidence_interval([1, 2, 3, 4, 5], 0.95)
+    half = 2.7764451051977987 * math.sqrt(2.5) / math.sqrt(5)
+    assert (ci.low, ci.high) == pytest.approx((3 - half, 3 + half), rel=1e-12)
+    # Identical samples: a zero-width interval at the value.
+    flat = confidence_interval([0.7, 0.7, 0.7])
+    assert (flat.low, flat.mean, flat.high) == pytest.approx((0.7, 0.7, 0.7), rel=1e-14)
+    # A wider confidence gives a wider interval.
+    assert confidence_interval([1, 2, 4], 0.99).high > confidence_interval([1, 2, 4], 0.9).high
+
+
+@pytest.mark.parametrize("samples", [[], [1.0], np.array([3.5])])
+def test_fewer_than_two_samples_raise(samples):
+    with pytest.raises(InputError, match="at least two"):
+        confidence_interval(samples)
+
+
+@pytest.mark.parametrize("confidence", [0.0, 1.0, 1.5, -0.1, math.nan, math.inf])
+def test_confidence_outside_open_unit_interval_raises(confidence):
+    with pytest.raises(InputError, match="strictly between 0 and 1"):
+        confidence_interval([1.0, 2.0, 3.0], confidence)
+    with pytest.raises(InputError):
+        check_confidence(confidence)
+
+
+def test_check_realizations():
+    assert check_realizations(2) == 2
+    assert check_realizations(np.int64(7)) == 7
+    for bad in (1, 0, -3, 2.0, 2.5, True, "3", None):
+        with pytest.raises(InputError):
+            check_realizations(bad)
+
+
+# --------------------------------------------------------------------------------------------
+# Seeds and workers
+# --------------------------------------------------------------------------------------------
+
+
+def test_realization_seeds_are_reproducible_and_independent():
+    a = realization_seeds(42, 5)
+    b = realization_seeds(42, 5)
+    assert len(a) == 5
+    states_a = [s.generate_state(4).tolist() for s in a]
+    assert states_a == [s.generate_state(4).tolist() for s in b]
+    assert len({tuple(s) for s in states_a}) == 5  # different roads per realization
+    other = [s.generate_state(4).tolist() for s in realization_seeds(43, 5)]
+    assert all(x != y for x, y in zip(states_a, other))
+    # More realizations keep the first ones: N = 3 is a prefix of N = 5.
+    assert [s.generate_state(4).tolist() for s in realization_seeds(42, 3)] == states_a[:3]
+    # The same draws as the documented rule SeedSequence(seed).spawn(N)[r].
+    spawned = np.random.SeedSequence(42).spawn(5)
+    assert [s.generate_state(4).tolist() for s in spawned] == states_a
+    for bad in (-1, 1.5, True, "1"):
+        with pytest.raises(InputError):
+            realization_seeds(bad, 3)
+
+
+def _draw(seq):
+    return float(np.random.default_rng(seq).standard_normal())
+
+
+def test_run_realizations_is_ordered_and_independent_of_workers():
+    expected = [_draw(s) for s in realization_seeds(9, 7)]
+    calls = []
+    for workers in (1, 2, 3, 20):
+        got = run_realizations(_draw, 9, 7, workers=workers, progress=calls.append)
+        assert got == expected, workers
+        assert calls[-1] == 7 and calls == sorted(calls)
+        calls.clear()
+    assert run_realizations(_draw, 10, 7, workers=1) != expected
+
+
+# --------------------------------------------------------------------------------------------
+# Monte Carlo of the constant-speed road study vs the expected value
+# --------------------------------------------------------------------------------------------
+
+N = 24
+CASES = {
+    "C at 20 m/s": dict(models=("quarter", "half", "full"), road_class="C", speed_m_per_s=20.0),
+    "A at 5 m/s": dict(models=("quarter",), road_class="A", speed_m_per_s=5.0),
+    "E at 30 m/s, two tracks": dict(models=("quarter", "full"), road_class="E", speed_m_per_s=30.0,
+                                    n_tracks=2),
+}
+
+
+@pytest.fixture(scope="module")
+def studies():
+    return {key: constant_speed_road_study(realizations=N, seed=2024, duration_s=20.0,
+                                           confidence=0.99, workers=2, **kw)
+            for key, kw in CASES.items()}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_monte_carlo_agrees_with_expected_power(studies, case):
+    study = studies[case]
+    assert study.realizations == N and study.confidence == 0.99
+    assert study.duration_s == pytest.approx(20.0, abs=2e-3)
+    assert study.transient_s > 0
+    for name, r in study.results.items():
+        x = r.realizations_w
+        assert x.shape == (N,) and np.all(x > 0)
+        ci = confidence_interval(x, 0.99)
+        assert (r.mean_total_power_w, r.ci_low_w, r.ci_high_w) == pytest.approx(
+            (ci.mean, ci.low, ci.high), rel=1e-12)
+        expected = r.expected_total_power_w
+        assert r.ci_low_w <= expected <= r.ci_high_w, (name, r.ci_low_w, expected, r.ci_high_w)
+        standard_error = x.std(ddof=1) / math.sqrt(N)
+        assert abs(r.mean_total_power_w - expected) < 3.5 * standard_error
+        # 20 s at these speeds is 100 to 600 m of road: each realization's time mean is
+        # itself within 50 % of the expectation (the spread seen is up to 30 %).
+        assert np.all(np.abs(x / expected - 1) < 0.5)
+
+
+def test_monte_carlo_full_is_two_halves_per_realization(studies):
+    r = studies["C at 20 m/s"].results
+    np.testing.assert_allclose(r["full"].realizations_w, 2 * r["half"].realizations_w, rtol=1e-9)
+    assert r["full"].vehicle_scale == 1 and r["half"].vehicle_scale == 2
+    assert r["quarter"].vehicle_scale == 4
+
+
+def test_monte_carlo_class_scaling_uses_the_same_roads():
+    # The same seed gives the same phases, so class E is 16 x class C realization by realization.
+    kw = dict(models=("quarter",), speed_m_per_s=12.0, realizations=3, seed=5, duration_s=5.0,
+              workers=1)
+    c = constant_speed_road_study(road_class="C", **kw)["quarter"]
+    e = constant_speed_road_study(road_class="E", **kw)["quarter"]
+    np.testing.assert_allclose(e.realizations_w, 16 * c.realizations_w, rtol=1e-9)
+    assert e.expected_total_power_w == pytest.approx(16 * c.expected_total_power_w, rel=1e-12)
+
+
+def test_same_seed_same_numbers_on_any_workers_and_different_seeds_differ():
+    kw = dict(models=("quarter", "full"), road_class="C", speed_m_per_s=15.0, realizations=4,
+              duration_s=5.0)
+    one = constant_speed_road_study(seed=3, workers=1, **kw)
+    two = constant_speed_road_study(seed=3, workers=2, **kw)
+    other = constant_speed_road_study(seed=4, workers=2, **kw)
+    for name in ("quarter", "full"):
+        assert np.array_equal(one[name].realizations_w, two[name].realizations_w)
+        assert one[name].ci_low_w == two[name].ci_low_w and one[name].ci_high_w == two[name].ci_high_w
+        assert not np.any(one[name].realizations_w == other[name].realizations_w)
+        assert one[name].expected_total_power_w == other[name].expected_total_power_w
+
+
+def test_expected_only_and_bad_arguments():
+    study = constant_speed_road_study(road_class="c", speed_m_per_s=20.0)
+    assert study.road_class == "C" and study.realizations == 0
+    for r in study.results.values():
+        assert r.realizations_w is None and r.mean_total_power_w is None
+        assert r.expected_total_power_w > 0
+    kw = dict(models=("quarter",), road_class="C", duration_s=2.0)
+    for bad in (dict(realizations=1), dict(realizations=-2), dict(realizations=2, confidence=1.0),
+                dict(realizations=2, confidence=0.0), dict(realizations=2, speed_m_per_s=0.0),
+                dict(realizations=2, duration_s=0.0), dict(realizations=2, duration_s=math.nan),
+                dict(speed_m_per_s=-1.0), dict(speed_m_per_s=math.inf)):
+        with pytest.raises(InputError):
+            constant_speed_road_study(**{**kw, **bad})
