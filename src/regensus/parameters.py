@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from regensus import checks
 from regensus.errors import DataFileError, ParameterError
 
 __all__ = [
@@ -34,43 +34,21 @@ __all__ = [
     "COG_POSITIONS",
     "load_parameters",
     "parse_assignment",
+    "split_dotted",
 ]
 
 #: Value of ``loss_damping_n_s_per_m`` that selects Eq. (3)'s loss damping.
 EQ3_LOSS_DAMPING = "eq3"
 
 
-def _number(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParameterError(f"{name} = {value!r}: must be a number")
-    return float(value)
-
-
-def _positive(name: str, value: float) -> None:
-    value = _number(name, value)
-    if not math.isfinite(value) or value <= 0.0:
-        raise ParameterError(f"{name} = {value!r}: must be a finite number > 0")
-
-
-def _non_negative(name: str, value: float) -> None:
-    value = _number(name, value)
-    if not math.isfinite(value) or value < 0.0:
-        raise ParameterError(f"{name} = {value!r}: must be a finite number >= 0")
-
-
-def _fraction(name: str, value: float) -> None:
-    value = _number(name, value)
-    if not math.isfinite(value) or not 0.0 < value <= 1.0:
-        raise ParameterError(f"{name} = {value!r}: an efficiency must lie in (0, 1]")
-
-
 def _as_float(name: str, value: Any) -> float:
-    if isinstance(value, bool):
-        raise ParameterError(f"{name} = {value!r}: must be a number")
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name} = {value!r}: must be a number") from None
+    """A number, or a string that reads as one (TOML and ``--set`` values)."""
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise checks.invalid(name, value, "must be a number", ParameterError) from None
+    return checks.real(name, value, ParameterError)
 
 
 def _unknown_key(section: str, key: str, known: list[str]) -> ParameterError:
@@ -192,21 +170,15 @@ class VehicleParameters(_ParameterMixin):
         for key in ("body_mass_kg", "wheel_mass_kg", "tyre_stiffness_n_per_m",
                     "suspension_stiffness_n_per_m", "wheelbase_m", "track_width_m",
                     "pitch_inertia_kg_m2", "roll_inertia_kg_m2"):
-            _positive(f"vehicle.{key}", getattr(self, key))
+            checks.positive(f"vehicle.{key}", getattr(self, key), ParameterError)
         for key in ("tyre_damping_n_s_per_m", "shock_damping_n_s_per_m"):
-            _non_negative(f"vehicle.{key}", getattr(self, key))
-        if self.cog_to_front_axle_m is not None:
-            value = _number("vehicle.cog_to_front_axle_m", self.cog_to_front_axle_m)
-            if not math.isfinite(value) or not 0.0 < value < self.wheelbase_m:
-                raise ParameterError(
-                    f"vehicle.cog_to_front_axle_m = {value!r}: the centre of gravity must lie "
-                    f"strictly between the axles, in (0, {self.wheelbase_m!r}) m")
-        if self.cog_to_left_track_m is not None:
-            value = _number("vehicle.cog_to_left_track_m", self.cog_to_left_track_m)
-            if not math.isfinite(value) or not 0.0 < value < self.track_width_m:
-                raise ParameterError(
-                    f"vehicle.cog_to_left_track_m = {value!r}: the centre of gravity must lie "
-                    f"strictly between the tracks, in (0, {self.track_width_m!r}) m")
+            checks.non_negative(f"vehicle.{key}", getattr(self, key), ParameterError)
+        for key, span, between in (("cog_to_front_axle_m", self.wheelbase_m, "axles"),
+                                   ("cog_to_left_track_m", self.track_width_m, "tracks")):
+            if getattr(self, key) is not None:
+                checks.in_interval(f"vehicle.{key}", getattr(self, key), 0.0, span,
+                                   closed="neither", error=ParameterError, unit="m",
+                                   why=f"the centre of gravity must lie strictly between the {between}")
 
     @classmethod
     def preset(cls, name: str = "baseline") -> "VehicleParameters":
@@ -360,11 +332,13 @@ class HarvesterParameters(_ParameterMixin):
                     "generator_inertia_kg_m2", "sun_inertia_kg_m2", "flywheel_inertia_kg_m2",
                     "planet_radius_m", "equivalent_radius_m", "rotor_radius_m",
                     "generator_constant_v_s_per_rad"):
-            _positive(f"harvester.{key}", getattr(self, key))
+            checks.positive(f"harvester.{key}", getattr(self, key), ParameterError)
         for key in ("efficiency_top_plate", "efficiency_planetary", "efficiency_generator"):
-            _fraction(f"harvester.{key}", getattr(self, key))
+            checks.in_interval(f"harvester.{key}", getattr(self, key), 0.0, 1.0, closed="right",
+                               error=ParameterError, why="an efficiency")
         if self.loss_damping_n_s_per_m != EQ3_LOSS_DAMPING:
-            _non_negative("harvester.loss_damping_n_s_per_m", self.loss_damping_n_s_per_m)
+            checks.non_negative("harvester.loss_damping_n_s_per_m", self.loss_damping_n_s_per_m,
+                                ParameterError)
 
     @classmethod
     def preset(cls, name: str = "arm-teeth") -> "HarvesterParameters":
@@ -468,7 +442,7 @@ class ParameterSet:
 
     def get(self, dotted: str) -> Any:
         """Value of ``section.key``."""
-        section, key = _split_dotted(dotted)
+        section, key = split_dotted(dotted)
         return getattr(getattr(self, section), key)
 
     def to_dict(self) -> dict[str, Any]:
@@ -480,7 +454,24 @@ class ParameterSet:
         return {"vehicle": vehicle, "harvester": self.harvester.to_dict(), "derived": derived}
 
 
-def _split_dotted(dotted: str) -> tuple[str, str]:
+def split_dotted(dotted: str) -> tuple[str, str]:
+    """Split a dotted parameter name ``section.key`` into its parts, checking both.
+
+    Parameters
+    ----------
+    dotted : str
+        For example ``"harvester.flywheel_inertia_kg_m2"``.
+
+    Returns
+    -------
+    tuple of str
+        ``(section, key)``.
+
+    Raises
+    ------
+    ParameterError
+        On an unknown section or key (the nearest valid key is suggested).
+    """
     section, _, key = dotted.partition(".")
     if section not in ParameterSet._SECTIONS or not key:
         raise ParameterError(f"parameter {dotted!r}: must be written section.key with section "
@@ -504,7 +495,7 @@ def parse_assignment(text: str) -> tuple[str, str, str]:
     if not sep or not value.strip():
         raise ParameterError(f"--set {text!r}: must be section.key=value, "
                              f"e.g. harvester.load_resistance_ohm=20")
-    section, key = _split_dotted(name.strip())
+    section, key = split_dotted(name.strip())
     return section, key, value.strip()
 
 

@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 from regensus.errors import InputError
 from regensus.solvers.frequency import frequency_grid, power_transmissibility
 from regensus.model.assembly import build_model
-from regensus.parameters import ParameterSet, _split_dotted
+from regensus.parameters import ParameterSet, split_dotted
 
 __all__ = ["CalibrationResult", "main_peak_hz", "calibrate_peak"]
 
@@ -73,7 +73,7 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
     if not math.isfinite(target_peak_hz) or not 0 < target_peak_hz < 25.0:
         raise InputError(f"target_peak_hz = {target_peak_hz!r}: must lie in (0, 25) Hz")
     params = parameters if parameters is not None else ParameterSet()
-    section, key = _split_dotted(parameter)
+    section, key = split_dotted(parameter)
     initial = params.get(parameter)
     if not isinstance(initial, (int, float)) or initial <= 0:
         raise InputError(f"parameter {parameter} = {initial!r}: calibration needs a positive "
