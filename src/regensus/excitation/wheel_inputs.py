@@ -32,6 +32,9 @@ __all__ = [
     "harmonic_wheel_inputs",
     "DriveSampler",
     "drive_sampler_function",
+    "check_step_resolves",
+    "identical_wheel_groups",
+    "MIN_SAMPLES_PER_PERIOD",
 ]
 
 
@@ -223,7 +226,23 @@ class WheelInputs:
 MIN_SAMPLES_PER_PERIOD = 8
 
 
-def _check_step(model: SuspensionModel, step_s: float, road_hz: float) -> None:
+def check_step_resolves(model: SuspensionModel, step_s: float, road_hz: float) -> None:
+    """Refuse a time step too coarse for the road's content or the model's fastest mode.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model to be simulated.
+    step_s : float
+        Time step [s].
+    road_hz : float
+        Highest frequency of the wheel inputs [Hz] (road bandwidth times the top speed).
+
+    Raises
+    ------
+    InputError
+        If either frequency gets fewer than :data:`MIN_SAMPLES_PER_PERIOD` samples per period.
+    """
     from regensus.model.modal import modal_analysis
 
     mechanical_hz = max(m.natural_frequency_hz for m in modal_analysis(model).oscillatory_modes)
@@ -280,7 +299,7 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
         raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
                          f"axle reaches {front[-1]:g} m")
     if check_step:
-        _check_step(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
+        check_step_resolves(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
     nc = model.n_corners
     buffer = WheelInputs.allocate(t.size, nc)
     y, rate = buffer[:, :nc], buffer[:, nc:]
@@ -292,10 +311,10 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
             cache[key] = (np.asarray(z, dtype=float), np.asarray(slope, dtype=float) * v)
         y[:, i], rate[:, i] = cache[key]
     return WheelInputs(t, step, y, rate, front, v, model.corner_names,
-                       _groups(model, getattr(road, "n_tracks", 1)))
+                       identical_wheel_groups(model, getattr(road, "n_tracks", 1)))
 
 
-def _groups(model: SuspensionModel, n_tracks: int) -> tuple:
+def identical_wheel_groups(model: SuspensionModel, n_tracks: int) -> tuple:
     """Corners that see the same road point at all times (same position and track)."""
     groups: dict = {}
     for i, corner in enumerate(model.corners):
@@ -427,7 +446,7 @@ class DriveSampler:
             rate[:, i] *= self.speed_m_per_s
             cache[key] = (y[:, i], rate[:, i])
         return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
-                           self.speed_m_per_s, model.corner_names, _groups(model, road.n_tracks))
+                           self.speed_m_per_s, model.corner_names, identical_wheel_groups(model, road.n_tracks))
 
 
 def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n_samples: int,

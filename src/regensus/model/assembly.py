@@ -44,12 +44,16 @@ __all__ = [
     "Corner",
     "SuspensionModel",
     "NamedStateSpace",
+    "VEHICLE_SCALE",
     "MODEL_NAMES",
     "build_model",
 ]
 
 #: The model names, smallest first.
 MODEL_NAMES: tuple[str, ...] = ("quarter", "half", "full")
+
+#: How many of each model make one vehicle (a quarter model is one corner of four).
+VEHICLE_SCALE: dict[str, int] = {"quarter": 4, "half": 2, "full": 1}
 
 _BODY_DOF_UNITS = {"heave": "m", "pitch": "rad", "roll": "rad"}
 

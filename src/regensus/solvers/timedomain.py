@@ -321,14 +321,14 @@ class TimeDomainSimulator:
             Road position of the front axle at t = 0 (default: rear axle at the road origin).
         """
         from regensus.solvers.lti.core import DEFAULT_CHUNK_SIZE
-        from regensus.excitation.wheel_inputs import _groups, drive_sampler_function
+        from regensus.excitation.wheel_inputs import drive_sampler_function, identical_wheel_groups
 
         if not np.isfinite(duration_s) or duration_s <= self.step_s:
             raise InputError(f"duration = {duration_s!r} s: must be finite and longer than one "
                              f"step ({self.step_s:g} s)")
         n_samples = int(np.floor(duration_s / self.step_s + 1e-9)) + 1
         source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
-        groups = _groups(self.model, getattr(road, "n_tracks", 1)) if self._reduce else None
+        groups = identical_wheel_groups(self.model, getattr(road, "n_tracks", 1)) if self._reduce else None
         return self._simulate(source, n_samples, 0.0, groups, x0, averaging_start_s, keep_series,
                               chunk_size or DEFAULT_CHUNK_SIZE, harvest_windows_s)
 

@@ -37,7 +37,7 @@ from regensus.excitation.roads import ROAD_CLASSES, RoadSpectrum, class_power_fa
 from regensus.solvers.stochastic import expected_total_power_vs_speed
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import DriveSampler
-from regensus.studies.sine import VEHICLE_SCALE
+from regensus.model.assembly import VEHICLE_SCALE
 
 __all__ = ["DEFAULT_CYCLE_STEP_S", "CycleCase", "CycleStudy", "run_cycle_study", "quasi_stationary_power_w",
            "PAPER_CYCLES", "PAPER_CLASSES"]
@@ -233,11 +233,11 @@ def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_
         samplers[name] = DriveSampler(time_s, shifted, spacing_m, n_points, start_m=wheelbase)
         stop_windows[name] = _stop_windows(shifted)
     # The step check of the wheel-input path, once per cycle and model.
-    from regensus.excitation.wheel_inputs import _check_step
+    from regensus.excitation.wheel_inputs import check_step_resolves
 
     for name, cyc in cycle_objs.items():
         for model in model_objs:
-            _check_step(model, step_s, cyc.max_speed_m_per_s * reference.n_max_cycles_per_m)
+            check_step_resolves(model, step_s, cyc.max_speed_m_per_s * reference.n_max_cycles_per_m)
     simulators = [TimeDomainSimulator(model, step_s) for model in model_objs]
     cycle_names = tuple(cycle_objs)
 

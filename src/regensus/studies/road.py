@@ -13,10 +13,11 @@ from regensus.studies.montecarlo import check_confidence, check_realizations, co
 from regensus.parameters import ParameterSet
 from regensus.excitation.roads import RoadSpectrum, generate_road
 from regensus.solvers.stochastic import expected_power
-from regensus.solvers.lti.core import check_sample_count
+from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
-from regensus.excitation.wheel_inputs import DriveSampler, _check_step
-from regensus.studies.sine import VEHICLE_SCALE, slowest_decay_rate_1_per_s
+from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
+from regensus.model.assembly import VEHICLE_SCALE
+from regensus.studies.sine import slowest_decay_rate_1_per_s
 
 __all__ = ["RoadModelResult", "RoadStudy", "constant_speed_road_study"]
 
@@ -96,7 +97,7 @@ def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m
     length = v * time_s[-1] + wheelbase + 1.0
     n_points = int(math.ceil(length / spacing_m)) + 1
     for m in model_objs:
-        _check_step(m, step_s, v * spectrum.n_max_cycles_per_m)
+        check_step_resolves(m, step_s, v * spectrum.n_max_cycles_per_m)
     sampler = DriveSampler(time_s, v, spacing_m, n_points, start_m=wheelbase)
     simulators = [TimeDomainSimulator(m, step_s) for m in model_objs]
 

@@ -27,17 +27,16 @@ import numpy as np
 
 from regensus.errors import InputError
 from regensus.solvers.frequency import harmonic_response
-from regensus.model.assembly import MODEL_NAMES, build_model
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
 from regensus.parameters import ParameterSet
 from regensus.excitation.roads import SineRoad
-from regensus.solvers.lti.core import check_sample_count
+from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 
-__all__ = ["VEHICLE_SCALE", "SineModelResult", "SineStudy", "sine_speed_study", "PAPER_SPEEDS_M_PER_S"]
+__all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "PAPER_SPEEDS_M_PER_S"]
 
 #: How many of each model make a vehicle (the factor the paper's figures apply).
-VEHICLE_SCALE = {"quarter": 4, "half": 2, "full": 1}
 PAPER_SPEEDS_M_PER_S = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
 

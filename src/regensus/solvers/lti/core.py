@@ -825,18 +825,6 @@ def _input_source(
                      f"u(start, stop); inputs must be one of these")
 
 
-#: Largest number of samples one run may ask for in memory-bound callers (about 8 h at 1 kHz).
-MAX_SAMPLES = 30_000_000
-
-
-def check_sample_count(n: int, what: str) -> int:
-    """Reject runs whose sample count would not fit in memory, naming what asked for it."""
-    if n > MAX_SAMPLES:
-        raise InputError(f"{what}: needs {n:.3g} samples, more than the {MAX_SAMPLES:.3g} "
-                         f"allowed; shorten the run or use a coarser step")
-    return n
-
-
 def _sample_count(n_samples: Any) -> int:
     if isinstance(n_samples, bool) or not isinstance(n_samples, numbers.Integral):
         raise InputError(f"n_samples={_fmt(n_samples)} is not an integer; it must be >= 2")
