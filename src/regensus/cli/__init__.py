@@ -8,81 +8,18 @@ and a non-zero exit status, never a traceback.
 
 from __future__ import annotations
 
-import functools
-import json
 import sys
-from pathlib import Path
 
 import click
 import numpy as np
 
+from regensus.cli import figures, roads, sine
+from regensus.cli.common import common_options
 from regensus.errors import RegensusError
-from regensus.output.files import check_output_dir, prepare_output_dir, to_jsonable
 
 __all__ = ["cli", "main"]
 
 MODEL_CHOICES = ("quarter", "half", "full")
-
-
-class Context:
-    """What the common options resolve to, for one command."""
-
-    def __init__(self, vehicle, harvester, assignments, as_json, out):
-        self.vehicle_file = vehicle
-        self.harvester_file = harvester
-        self.assignments = tuple(assignments)
-        self.as_json = as_json
-        self.out = out
-        self._params = None
-
-    @property
-    def parameters(self):
-        from regensus.parameters import load_parameters
-
-        if self._params is None:
-            self._params = load_parameters(self.vehicle_file, self.harvester_file, self.assignments)
-        return self._params
-
-    def output_dir(self) -> Path | None:
-        return prepare_output_dir(self.out) if self.out is not None else None
-
-    def emit(self, data: dict, text: str) -> None:
-        """Print the JSON object or the human-readable text."""
-        if self.as_json:
-            click.echo(json.dumps(to_jsonable(data)))
-        else:
-            click.echo(text)
-
-    def note(self, message: str) -> None:
-        """A progress/info line on stderr, silent with --json."""
-        if not self.as_json:
-            click.echo(message, err=True)
-
-
-def common_options(func):
-    """Attach the options every command shares and pass a :class:`Context`."""
-
-    @click.option("--vehicle", "vehicle", type=click.Path(dir_okay=False), default=None,
-                  help="TOML file with a [vehicle] section (default: the paper's Table 1).")
-    @click.option("--harvester", "harvester", type=click.Path(dir_okay=False), default=None,
-                  help="TOML file with a [harvester] section (default: the paper's Table 2).")
-    @click.option("--set", "assignments", multiple=True, metavar="SECTION.KEY=VALUE",
-                  help="Override one parameter, e.g. --set harvester.load_resistance_ohm=20 "
-                       "(repeatable, applied after the files).")
-    @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
-    @click.option("--out", "out", type=click.Path(), default=None,
-                  help="Directory for CSV data and PNG plots (created if missing).")
-    @functools.wraps(func)
-    def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
-        for option, value in (("--out", out), ("--vehicle", vehicle), ("--harvester", harvester)):
-            if value is not None and not str(value).strip():
-                raise RegensusError(f"{option} '': give a path")
-        ctx = Context(vehicle, harvester, assignments, as_json, out)
-        if out is not None:
-            check_output_dir(out)  # reject a bad --out before any work, creating nothing
-        return func(ctx, **kwargs)
-
-    return wrapper
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -276,14 +213,8 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
                    f"(was {result.initial_value:.6g})")
 
 
-def _register_commands() -> None:
-    from regensus.cli import reproduce, roads, sine
-
-    for module in (sine, roads, reproduce):
-        module.register(cli)
-
-
-_register_commands()
+for _command in (sine.sine, roads.road, roads.cycle, figures.figure, figures.reproduce):
+    cli.add_command(_command)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import click
 
+from regensus.cli.common import MODEL_OPTION, common_options, models
 from regensus.errors import InputError
 
-__all__ = ["register"]
+__all__ = ["sine"]
 
 
 def _speeds(text: str) -> list[float]:
@@ -21,60 +22,57 @@ def _speeds(text: str) -> list[float]:
     return values
 
 
-def register(cli) -> None:
-    from regensus.cli import common_options
+@click.command()
+@click.option("--model", "model_name", type=MODEL_OPTION,
+              default="all", show_default=True)
+@click.option("--speeds", default="1,5,10,15,20,25,30", show_default=True,
+              help="Comma-separated constant speeds [m/s].")
+@click.option("--amplitude", type=float, default=0.03, show_default=True,
+              help="Sine road amplitude [m].")
+@click.option("--wavelength", type=float, default=1.0, show_default=True,
+              help="Sine road wavelength [m].")
+@click.option("--method", type=click.Choice(("time", "frequency")), default="time",
+              show_default=True, help="Exact time simulation, or the steady-state "
+              "frequency response.")
+@common_options
+def sine(ctx, model_name, speeds, amplitude, wavelength, method):
+    """Total averaged harvested power against speed on a sine road (Figs 9, 10)."""
+    from regensus.studies.sine import sine_speed_study
 
-    @cli.command()
-    @click.option("--model", "model_name", type=click.Choice(("quarter", "half", "full", "all")),
-                  default="all", show_default=True)
-    @click.option("--speeds", default="1,5,10,15,20,25,30", show_default=True,
-                  help="Comma-separated constant speeds [m/s].")
-    @click.option("--amplitude", type=float, default=0.03, show_default=True,
-                  help="Sine road amplitude [m].")
-    @click.option("--wavelength", type=float, default=1.0, show_default=True,
-                  help="Sine road wavelength [m].")
-    @click.option("--method", type=click.Choice(("time", "frequency")), default="time",
-                  show_default=True, help="Exact time simulation, or the steady-state "
-                  "frequency response.")
-    @common_options
-    def sine(ctx, model_name, speeds, amplitude, wavelength, method):
-        """Total averaged harvested power against speed on a sine road (Figs 9, 10)."""
-        from regensus.studies.sine import sine_speed_study
+    names = models(model_name)
+    study = sine_speed_study(names, _speeds(speeds), amplitude, wavelength, method,
+                             ctx.parameters)
+    data = {"speeds_m_per_s": study.speeds_m_per_s, "method": method,
+            "amplitude_m": amplitude, "wavelength_m": wavelength}
+    for name, r in study.results.items():
+        entry = {"total_power_w": r.total_power_w, "per_rsa_power_w": r.per_rsa_power_w,
+                 "vehicle_scale": r.vehicle_scale}
+        if method == "time":
+            entry["transient_s"] = study.transient_s[name]
+            entry["averaging_s"] = study.averaging_s
+            entry["energy_relative_imbalance"] = r.energy_relative_imbalance
+        data[name] = entry
+    header = "speed [m/s]" + "".join(f"  {n + ' [W]':>14s}" for n in study.results) + \
+        "".join(f"  {f'{r.vehicle_scale} x {n} [W]':>16s}" for n, r in study.results.items())
+    lines = [f"sine road A = {amplitude:g} m, wavelength {wavelength:g} m, {method} method; "
+             f"each model's own total, then scaled to a vehicle", header]
+    for k, v in enumerate(study.speeds_m_per_s):
+        row = f"{v:11.3g}" + "".join(f"  {r.total_power_w[k]:14.6g}" for r in study.results.values())
+        row += "".join(f"  {r.vehicle_scale * r.total_power_w[k]:16.6g}" for r in study.results.values())
+        lines.append(row)
+    out = ctx.output_dir()
+    if out is not None:
+        from regensus.output import plots
+        from regensus.output.files import save_figure, write_csv
 
-        names = ("quarter", "half", "full") if model_name == "all" else (model_name,)
-        study = sine_speed_study(names, _speeds(speeds), amplitude, wavelength, method,
-                                 ctx.parameters)
-        data = {"speeds_m_per_s": study.speeds_m_per_s, "method": method,
-                "amplitude_m": amplitude, "wavelength_m": wavelength}
+        columns = {"speed_m_per_s": study.speeds_m_per_s}
         for name, r in study.results.items():
-            entry = {"total_power_w": r.total_power_w, "per_rsa_power_w": r.per_rsa_power_w,
-                     "vehicle_scale": r.vehicle_scale}
-            if method == "time":
-                entry["transient_s"] = study.transient_s[name]
-                entry["averaging_s"] = study.averaging_s
-                entry["energy_relative_imbalance"] = r.energy_relative_imbalance
-            data[name] = entry
-        header = "speed [m/s]" + "".join(f"  {n + ' [W]':>14s}" for n in study.results) + \
-            "".join(f"  {f'{r.vehicle_scale} x {n} [W]':>16s}" for n, r in study.results.items())
-        lines = [f"sine road A = {amplitude:g} m, wavelength {wavelength:g} m, {method} method; "
-                 f"each model's own total, then scaled to a vehicle", header]
-        for k, v in enumerate(study.speeds_m_per_s):
-            row = f"{v:11.3g}" + "".join(f"  {r.total_power_w[k]:14.6g}" for r in study.results.values())
-            row += "".join(f"  {r.vehicle_scale * r.total_power_w[k]:16.6g}" for r in study.results.values())
-            lines.append(row)
-        out = ctx.output_dir()
-        if out is not None:
-            from regensus.output import plots
-            from regensus.output.files import save_figure, write_csv
-
-            columns = {"speed_m_per_s": study.speeds_m_per_s}
-            for name, r in study.results.items():
-                columns[f"{name}_total_power_w"] = r.total_power_w
-                columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
-            write_csv(out / "sine_speed.csv", columns,
-                      f"sine road A={amplitude:g} m, wavelength={wavelength:g} m, method={method}")
-            fig = plots.plot_fig10(study)
-            save_figure(fig, out / "sine_speed.png")
-            plots.close(fig)
-            lines.append(f"wrote sine_speed.csv and sine_speed.png to {out}")
-        ctx.emit(data, "\n".join(lines))
+            columns[f"{name}_total_power_w"] = r.total_power_w
+            columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
+        write_csv(out / "sine_speed.csv", columns,
+                  f"sine road A={amplitude:g} m, wavelength={wavelength:g} m, method={method}")
+        fig = plots.plot_fig10(study)
+        save_figure(fig, out / "sine_speed.png")
+        plots.close(fig)
+        lines.append(f"wrote sine_speed.csv and sine_speed.png to {out}")
+    ctx.emit(data, "\n".join(lines))

@@ -1,0 +1,185 @@
+"""What every ``regensus`` command shares: the common options, the :class:`Context` they
+resolve to, the ``--model`` choice and the road-spectrum options."""
+
+from __future__ import annotations
+
+import functools
+import json
+from pathlib import Path
+
+import click
+
+from regensus.errors import RegensusError
+from regensus.model.assembly import MODEL_NAMES
+from regensus.output.files import check_output_dir, prepare_output_dir, to_jsonable
+
+__all__ = ["Context", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band", "common_options", "models",
+           "road_options"]
+
+#: ``--model`` of commands that can run every model at once (``all``).
+MODEL_OPTION = click.Choice(MODEL_NAMES + ("all",))
+#: ``--model`` of commands that work on one model.
+SINGLE_MODEL_OPTION = click.Choice(MODEL_NAMES)
+
+
+def models(name: str) -> tuple[str, ...]:
+    """The model names a ``--model`` value stands for.
+
+    Parameters
+    ----------
+    name : str
+        A value of :data:`MODEL_OPTION`: a model name or ``"all"``.
+
+    Returns
+    -------
+    tuple of str
+        ``MODEL_NAMES`` for ``"all"``, else ``(name,)``.
+    """
+    return MODEL_NAMES if name == "all" else (name,)
+
+
+def band(n_min: float | None, n_max: float | None) -> dict:
+    """The spatial-frequency band keyword arguments of ``--n-min``/``--n-max``.
+
+    Parameters
+    ----------
+    n_min, n_max : float or None
+        Band edges [cycle/m]; None keeps the study's default edge.
+
+    Returns
+    -------
+    dict
+        ``n_min_cycles_per_m`` and/or ``n_max_cycles_per_m``, only the edges given.
+    """
+    edges = {}
+    if n_min is not None:
+        edges["n_min_cycles_per_m"] = n_min
+    if n_max is not None:
+        edges["n_max_cycles_per_m"] = n_max
+    return edges
+
+
+def road_options(func):
+    """Attach ``--road-class``, ``--tracks``, ``--n-min`` and ``--n-max`` to a command.
+
+    Parameters
+    ----------
+    func : callable
+        The command function; it receives ``road_class``, ``tracks``, ``n_min``, ``n_max``.
+
+    Returns
+    -------
+    callable
+        `func` with the four options attached.
+    """
+    func = click.option("--n-max", type=float, default=None,
+                        help="Upper band edge [cycle/m] (default 2.83).")(func)
+    func = click.option("--n-min", type=float, default=None,
+                        help="Lower band edge [cycle/m] (default 0.011).")(func)
+    func = click.option("--tracks", type=click.IntRange(1, 2), default=1, show_default=True,
+                        help="1: left = right track (the paper); 2: isotropic coherence over "
+                             "the track width.")(func)
+    func = click.option("--road-class", default="C", show_default=True,
+                        help="ISO 8608 class A..H.")(func)
+    return func
+
+
+class Context:
+    """What the common options resolve to, for one command.
+
+    Parameters
+    ----------
+    vehicle, harvester : str or None
+        ``--vehicle``/``--harvester`` TOML files; None for the paper's tables.
+    assignments : iterable of str
+        ``--set SECTION.KEY=VALUE`` overrides, applied after the files.
+    as_json : bool
+        ``--json``: print one JSON object instead of text.
+    out : str or None
+        ``--out`` directory for CSV data and PNG plots; None writes no files.
+    """
+
+    def __init__(self, vehicle, harvester, assignments, as_json, out):
+        self.vehicle_file = vehicle
+        self.harvester_file = harvester
+        self.assignments = tuple(assignments)
+        self.as_json = as_json
+        self.out = out
+        self._params = None
+
+    @property
+    def parameters(self):
+        """The resolved :class:`~regensus.parameters.ParameterSet` (loaded on first use)."""
+        from regensus.parameters import load_parameters
+
+        if self._params is None:
+            self._params = load_parameters(self.vehicle_file, self.harvester_file, self.assignments)
+        return self._params
+
+    def output_dir(self) -> Path | None:
+        """The ``--out`` directory, created if missing; None without ``--out``."""
+        return prepare_output_dir(self.out) if self.out is not None else None
+
+    def emit(self, data: dict, text: str) -> None:
+        """Print the JSON object or the human-readable text.
+
+        Parameters
+        ----------
+        data : dict
+            What ``--json`` prints (arrays and numpy scalars are converted).
+        text : str
+            What is printed otherwise.
+        """
+        if self.as_json:
+            click.echo(json.dumps(to_jsonable(data)))
+        else:
+            click.echo(text)
+
+    def note(self, message: str) -> None:
+        """A progress/info line on stderr, silent with ``--json``.
+
+        Parameters
+        ----------
+        message : str
+            The line to print.
+        """
+        if not self.as_json:
+            click.echo(message, err=True)
+
+
+def common_options(func):
+    """Attach the options every command shares and pass a :class:`Context`.
+
+    Parameters
+    ----------
+    func : callable
+        The command function; its first argument becomes the :class:`Context`.
+
+    Returns
+    -------
+    callable
+        The wrapped function taking ``--vehicle``, ``--harvester``, ``--set``, ``--json``
+        and ``--out``.
+    """
+
+    @click.option("--vehicle", "vehicle", type=click.Path(dir_okay=False), default=None,
+                  help="TOML file with a [vehicle] section (default: the paper's Table 1).")
+    @click.option("--harvester", "harvester", type=click.Path(dir_okay=False), default=None,
+                  help="TOML file with a [harvester] section (default: the paper's Table 2).")
+    @click.option("--set", "assignments", multiple=True, metavar="SECTION.KEY=VALUE",
+                  help="Override one parameter, e.g. --set harvester.load_resistance_ohm=20 "
+                       "(repeatable, applied after the files).")
+    @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
+    @click.option("--out", "out", type=click.Path(), default=None,
+                  help="Directory for CSV data and PNG plots (created if missing).")
+    @functools.wraps(func)
+    def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
+        for option, value in (("--out", out), ("--vehicle", vehicle), ("--harvester", harvester)):
+            if value is not None and not str(value).strip():
+                raise RegensusError(f"{option} '': give a path")
+        ctx = Context(vehicle, harvester, assignments, as_json, out)
+        if out is not None:
+            check_output_dir(out)  # reject a bad --out before any work, creating nothing
+        return func(ctx, **kwargs)
+
+    return wrapper

@@ -1,0 +1,73 @@
+"""CLI commands of the paper's figures and its full reproduction: ``figure`` and ``reproduce``."""
+
+from __future__ import annotations
+
+import click
+
+from regensus.cli.common import common_options
+from regensus.cli.progress import ProgressBar
+from regensus.errors import InputError
+
+__all__ = ["figure", "reproduce"]
+
+
+@click.command()
+@click.argument("numbers", nargs=-1, type=int, required=True)
+@click.option("--realizations", type=int, default=100, show_default=True,
+              help="Road realizations for Fig. 17 (>= 2).")
+@click.option("--seed", type=int, default=1, show_default=True)
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+@common_options
+def figure(ctx, numbers, realizations, seed, quiet):
+    """Make figures of the paper by number (7-15, 17): PNG, SVG and CSV into --out."""
+    from regensus.output.figures import FIGURES, StudyCache, make_figure
+    from regensus.studies.montecarlo import check_realizations
+
+    for number in numbers:
+        if number not in FIGURES:
+            raise InputError(f"figure {number}: unknown; choose from "
+                             f"{', '.join(str(k) for k in FIGURES)}")
+    check_realizations(realizations)
+    out = ctx.output_dir()
+    if out is None:
+        raise InputError("--out: give the directory the figures are written to")
+    bar = ProgressBar(realizations, "road realizations (Fig. 17)", enabled=not (quiet or ctx.as_json))
+    cache = StudyCache(ctx.parameters, realizations=realizations, seed=seed, progress=bar.update)
+    written = {}
+    for number in numbers:
+        result = make_figure(number, out, cache)
+        written[str(number)] = {"png": str(result.png), "svg": str(result.svg),
+                                "csv": str(result.csv), "caption": result.caption}
+    bar.close()
+    ctx.emit({"figures": written},
+             "\n".join(f"Fig. {k}: {v['png']}, {v['svg']}, {v['csv']}" for k, v in written.items()))
+
+
+@click.command()
+@click.option("--realizations", type=int, default=100, show_default=True,
+              help="Road realizations per case for Fig. 17 (>= 2).")
+@click.option("--seed", type=int, default=1, show_default=True)
+@click.option("--workers", type=int, default=None,
+              help="Processes for the Monte Carlo (default: one per core).")
+@click.option("--quiet", is_flag=True, help="No progress display.")
+@common_options
+def reproduce(ctx, realizations, seed, workers, quiet):
+    """Run every analysis of the paper: figures (PNG, SVG, CSV), summary.json, report.html."""
+    from regensus.output.reproduce import reproduce as run
+    from regensus.studies.montecarlo import check_realizations
+
+    check_realizations(realizations)
+    if ctx.out is None:
+        raise InputError("--out: give the directory the results are written to, e.g. --out results")
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers {workers}: must be >= 1")
+    show = not (quiet or ctx.as_json)
+    bar = ProgressBar(realizations, "road realizations", enabled=show)
+    log = (lambda text: click.echo(text, err=True)) if show else None
+    summary = run(ctx.out, realizations, seed, ctx.parameters, workers, log, bar.update,
+                  command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}")
+    bar.close()
+    lines = [f"{c['verdict']:>14s}  {c['claim']}" for c in summary["claims"]]
+    lines.append(f"results in {ctx.out}: report.html, summary.json, figNN.png/.svg/.csv")
+    ctx.emit({"out": str(ctx.out), "figures": summary["figures"], "claims": summary["claims"],
+              "run": summary["run"]}, "\n".join(lines))
