@@ -1,7 +1,7 @@
 """Vehicle and harvester parameters: presets, TOML files, overrides and derived values.
 
 The baseline vehicle is the paper's Table 1 and the arm-teeth regenerative shock absorber
-(RSA) its Table 2, with the readings of the model notes for the damaged values:
+(RSA) its Table 2, with these readings of the damaged values:
 
 * the flywheel inertia ``J_FW`` is missing from Table 2; 6.8e-3 kg m^2 puts the quarter
   model's main power peak at the paper's 8.6 Hz (:mod:`regensus.studies.calibration` recovers it);
@@ -210,9 +210,18 @@ class VehicleParameters(_ParameterMixin):
     def with_cog(self, position: str) -> "VehicleParameters":
         """Copy with the COG at one of the paper's positions ``centre``, ``a``, ``b``, ``c``.
 
-        Following the model notes, "shifted by 50 %" means half the distance from the
-        geometric centre to the right track (a), to the front axle (b), or both (c); the
-        inertias about the COG are unchanged.
+        The paper's "shifted by 50 %" is read as half the distance from the geometric
+        centre to the right track (a), to the front axle (b), or both (c); the inertias
+        about the COG are unchanged.
+
+        Parameters
+        ----------
+        position : {"centre", "a", "b", "c"}
+            The COG position (case-insensitive).
+
+        Returns
+        -------
+        VehicleParameters
         """
         key = position.strip().lower()
         if key not in COG_POSITIONS:
