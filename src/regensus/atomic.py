@@ -22,7 +22,20 @@ def _current_umask() -> int:
 _UMASK = _current_umask()
 
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write `data` to a temporary file beside `path`, then rename it to `path`."""
+    """Write `data` to a temporary file beside `path`, then rename it to `path`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The final file name; its directory must exist.
+    data : bytes
+        The whole content.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     target = Path(path)
     fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".part")
     try:
@@ -41,5 +54,18 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
 
 
 def atomic_write_text(path: str | Path, text: str) -> Path:
-    """Text version of :func:`atomic_write_bytes` (UTF-8)."""
+    """Text version of :func:`atomic_write_bytes` (UTF-8).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The final file name.
+    text : str
+        The whole content.
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     return atomic_write_bytes(path, text.encode("utf-8"))

@@ -46,6 +46,15 @@ def format_value(value: Any) -> str:
     Arrays and long sequences are shown by type and shape; other values by ``repr``, cut to
     60 characters. Floats use ``repr`` so the user sees exactly what was read (``nan``,
     ``1e+300``).
+
+    Parameters
+    ----------
+    value : object
+        Any value.
+
+    Returns
+    -------
+    str
     """
     if isinstance(value, np.ndarray) or (isinstance(value, (list, tuple)) and len(value) > 4):
         return f"<{type(value).__name__} of shape {np.shape(value)}>"

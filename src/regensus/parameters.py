@@ -385,7 +385,15 @@ class HarvesterParameters(_ParameterMixin):
 
 @dataclass(frozen=True)
 class ParameterSet:
-    """A vehicle and its harvester (one identical RSA at every corner)."""
+    """A vehicle and its harvester (one identical RSA at every corner).
+
+    Parameters
+    ----------
+    vehicle : VehicleParameters, optional
+        The vehicle; default the paper's baseline (Table 1).
+    harvester : HarvesterParameters, optional
+        The RSA at each corner; default the paper's arm-teeth RSA (Table 2).
+    """
 
     vehicle: VehicleParameters = field(default_factory=VehicleParameters)
     harvester: HarvesterParameters = field(default_factory=HarvesterParameters)
@@ -400,6 +408,15 @@ class ParameterSet:
         Each file may hold a ``[vehicle]`` and/or a ``[harvester]`` section; a vehicle file
         is expected to hold ``[vehicle]`` and a harvester file ``[harvester]``. Keys not
         given keep the preset's values.
+
+        Parameters
+        ----------
+        vehicle_file, harvester_file : str or path-like, optional
+            TOML files with a ``[vehicle]`` and a ``[harvester]`` section; default none.
+
+        Returns
+        -------
+        ParameterSet
 
         Raises
         ------
@@ -420,7 +437,20 @@ class ParameterSet:
         return params
 
     def updated(self, data: Mapping[str, Any], source: str = "parameters") -> "ParameterSet":
-        """Copy with values from a ``{"vehicle": {...}, "harvester": {...}}`` mapping."""
+        """Copy with values from a ``{"vehicle": {...}, "harvester": {...}}`` mapping.
+
+        Parameters
+        ----------
+        data : mapping
+            Section name to a mapping of keys to values.
+        source : str, optional
+            What the values came from (a file name, ``--set ...``), put before an error
+            message; default ``"parameters"`` (no prefix).
+
+        Returns
+        -------
+        ParameterSet
+        """
         vehicle, harvester = self.vehicle, self.harvester
         for section, values in data.items():
             if section not in self._SECTIONS:
@@ -442,7 +472,17 @@ class ParameterSet:
         return ParameterSet(vehicle, harvester)
 
     def with_assignments(self, assignments: list[str] | tuple[str, ...]) -> "ParameterSet":
-        """Apply ``section.key=value`` strings (the CLI's ``--set``) in order."""
+        """Apply ``section.key=value`` strings (the CLI's ``--set``) in order.
+
+        Parameters
+        ----------
+        assignments : sequence of str
+            For example ``["harvester.load_resistance_ohm=20"]``.
+
+        Returns
+        -------
+        ParameterSet
+        """
         params = self
         for text in assignments:
             section, key, value = parse_assignment(text)
@@ -450,7 +490,13 @@ class ParameterSet:
         return params
 
     def get(self, dotted: str) -> Any:
-        """Value of ``section.key``."""
+        """Value of ``section.key``.
+
+        Parameters
+        ----------
+        dotted : str
+            A dotted parameter name, e.g. ``"vehicle.body_mass_kg"``.
+        """
         section, key = split_dotted(dotted)
         return getattr(getattr(self, section), key)
 
@@ -494,6 +540,16 @@ def split_dotted(dotted: str) -> tuple[str, str]:
 def parse_assignment(text: str) -> tuple[str, str, str]:
     """Split ``section.key=value`` into its parts, checking the name.
 
+    Parameters
+    ----------
+    text : str
+        The assignment, as given to ``--set``.
+
+    Returns
+    -------
+    tuple of str
+        ``(section, key, value)``, the value still as text.
+
     Raises
     ------
     ParameterError
@@ -527,5 +583,17 @@ def _read_toml(path: Path) -> dict[str, Any]:
 def load_parameters(vehicle_file: str | Path | None = None,
                     harvester_file: str | Path | None = None,
                     assignments: list[str] | tuple[str, ...] = ()) -> ParameterSet:
-    """Presets, then the TOML files, then the ``section.key=value`` assignments."""
+    """Presets, then the TOML files, then the ``section.key=value`` assignments.
+
+    Parameters
+    ----------
+    vehicle_file, harvester_file : str or path-like, optional
+        TOML files (see :meth:`ParameterSet.from_toml`); default none.
+    assignments : sequence of str, optional
+        ``section.key=value`` strings applied last, in order; default none.
+
+    Returns
+    -------
+    ParameterSet
+    """
     return ParameterSet.from_toml(vehicle_file, harvester_file).with_assignments(assignments)

@@ -89,6 +89,13 @@ class NamedStateSpace:
 
     ``x' = A x + B u``, ``y = C x + D u``. Usable with ``scipy.signal.StateSpace(A, B, C, D)``
     or ``control.ss(A, B, C, D)``.
+
+    Parameters
+    ----------
+    A, B, C, D : numpy.ndarray
+        State, input, output and feedthrough matrices (SI units of the named signals).
+    state_names, input_names, output_names : tuple of str
+        One name per state, input and output, unit in the name (e.g. ``"heave_m"``).
     """
 
     A: np.ndarray
@@ -100,7 +107,13 @@ class NamedStateSpace:
     output_names: tuple[str, ...]
 
     def output_index(self, name: str) -> int:
-        """Position of an output by name."""
+        """Position of an output by name.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`output_names`.
+        """
         try:
             return self.output_names.index(name)
         except ValueError:
@@ -166,7 +179,13 @@ class SuspensionModel:
         return self.body_dofs + tuple(f"wheel_{c.name}" for c in self.corners)
 
     def corner_index(self, name: str) -> int:
-        """Index of a corner by name (case-insensitive)."""
+        """Index of a corner by name (case-insensitive).
+
+        Parameters
+        ----------
+        name : str
+            A corner name of this model ("Q"; "F", "R"; "FL", "FR", "RL", "RR").
+        """
         for index, corner in enumerate(self.corners):
             if corner.name == name.upper():
                 return index
@@ -372,7 +391,13 @@ class SuspensionModel:
         return slice(2 * self.n_dofs, self.n_states)
 
     def harvested_power_w(self, current_a: np.ndarray) -> np.ndarray:
-        """Instantaneous harvested power R_e I^2 [W] from currents (any shape)."""
+        """Instantaneous harvested power R_e I^2 [W] from currents (any shape).
+
+        Parameters
+        ----------
+        current_a : array_like
+            Coil currents [A].
+        """
         return self.harvester.load_resistance_ohm * np.asarray(current_a) ** 2
 
 

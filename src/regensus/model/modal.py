@@ -44,6 +44,8 @@ class ModalAnalysis:
 
     Attributes
     ----------
+    model_name : str
+        The model analysed ("quarter", "half" or "full").
     modes : tuple of Mode
         From the eigenvalues of the full state matrix (damping, inerter and circuit
         included).
@@ -61,7 +63,17 @@ class ModalAnalysis:
 
 
 def modal_analysis(model: SuspensionModel) -> ModalAnalysis:
-    """Natural frequencies and damping ratios of `model`."""
+    """Natural frequencies and damping ratios of `model`.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The assembled model.
+
+    Returns
+    -------
+    ModalAnalysis
+    """
     ss = model.state_space
     values, vectors = eig(ss.A)
     n = model.n_dofs
