@@ -9,12 +9,14 @@ from pathlib import Path
 
 import click
 
-from regensus.errors import RegensusError
+from regensus import checks
+from regensus.cli.usage import NOT_GIVEN, message
+from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output.files import check_output_dir, prepare_output_dir, to_jsonable
 
 __all__ = ["Context", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band", "common_options", "models",
-           "road_options"]
+           "not_given", "road_options"]
 
 #: ``--model`` of commands that can run every model at once (``all``).
 MODEL_OPTION = click.Choice(MODEL_NAMES + ("all",))
@@ -36,6 +38,24 @@ def models(name: str) -> tuple[str, ...]:
         ``MODEL_NAMES`` for ``"all"``, else ``(name,)``.
     """
     return MODEL_NAMES if name == "all" else (name,)
+
+
+def not_given(name: str, rule: str) -> InputError:
+    """The error for a required option the user left out, in the one message style.
+
+    Parameters
+    ----------
+    name : str
+        The option, e.g. ``"--out"``.
+    rule : str
+        What the option must be, starting with a verb ("must name the directory ...").
+
+    Returns
+    -------
+    InputError
+        ``NAME = (not given): RULE``, for the caller to ``raise``.
+    """
+    return InputError(message(name, NOT_GIVEN, rule))
 
 
 def band(n_min: float | None, n_max: float | None) -> dict:
@@ -176,7 +196,7 @@ def common_options(func):
     def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
         for option, value in (("--out", out), ("--vehicle", vehicle), ("--harvester", harvester)):
             if value is not None and not str(value).strip():
-                raise RegensusError(f"{option} '': give a path")
+                raise checks.invalid(option, value, "must be a non-empty path")
         ctx = Context(vehicle, harvester, assignments, as_json, out)
         if out is not None:
             check_output_dir(out)  # reject a bad --out before any work, creating nothing

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import click
 
-from regensus.cli.common import common_options
+from regensus import checks
+from regensus.cli.common import common_options, not_given
 from regensus.cli.progress import ProgressBar
-from regensus.errors import InputError
 
 __all__ = ["figure", "reproduce"]
 
@@ -25,12 +25,13 @@ def figure(ctx, numbers, realizations, seed, quiet):
 
     for number in numbers:
         if number not in FIGURES:
-            raise InputError(f"figure {number}: unknown; choose from "
-                             f"{', '.join(str(k) for k in FIGURES)}")
+            raise checks.invalid("figure number", number,
+                                 f"must be one of {', '.join(str(k) for k in FIGURES)}")
     check_realizations(realizations)
     out = ctx.output_dir()
     if out is None:
-        raise InputError("--out: give the directory the figures are written to")
+        raise not_given("--out", "must name the directory the figures are written to, "
+                                 "e.g. --out figures")
     bar = ProgressBar(realizations, "road realizations (Fig. 17)", enabled=not (quiet or ctx.as_json))
     cache = StudyCache(ctx.parameters, realizations=realizations, seed=seed, progress=bar.update)
     written = {}
@@ -58,9 +59,10 @@ def reproduce(ctx, realizations, seed, workers, quiet):
 
     check_realizations(realizations)
     if ctx.out is None:
-        raise InputError("--out: give the directory the results are written to, e.g. --out results")
-    if workers is not None and workers < 1:
-        raise InputError(f"--workers {workers}: must be >= 1")
+        raise not_given("--out", "must name the directory the results are written to, "
+                                 "e.g. --out results")
+    if workers is not None:
+        checks.integer("--workers", workers, minimum=1)
     show = not (quiet or ctx.as_json)
     bar = ProgressBar(realizations, "road realizations", enabled=show)
     log = (lambda text: click.echo(text, err=True)) if show else None

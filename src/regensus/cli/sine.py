@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import click
 
+from regensus import checks
 from regensus.cli.common import MODEL_OPTION, common_options, models
-from regensus.errors import InputError
 
 __all__ = ["sine"]
 
@@ -17,14 +17,14 @@ def _speeds(text: str) -> list[float]:
         try:
             values.append(float(part))
         except ValueError:
-            raise InputError(f"--speeds {text!r}: {part!r} is not a number; give comma-separated "
-                             f"speeds in m/s, e.g. 1,5,10") from None
+            raise checks.invalid("--speeds", text, f"must be comma-separated speeds in m/s, "
+                                 f"e.g. 1,5,10 ({part!r} is not a number)") from None
     return values
 
 
 @click.command()
-@click.option("--model", "model_name", type=MODEL_OPTION,
-              default="all", show_default=True)
+@click.option("--model", "model_name", type=MODEL_OPTION, default="all", show_default=True,
+              help="Model; 'all' runs each.")
 @click.option("--speeds", default="1,5,10,15,20,25,30", show_default=True,
               help="Comma-separated constant speeds [m/s].")
 @click.option("--amplitude", type=float, default=0.03, show_default=True,

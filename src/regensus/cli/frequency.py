@@ -1,0 +1,231 @@
+"""CLI commands of the frequency domain: ``params``, ``freq`` and ``calibrate``."""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from regensus import checks
+from regensus.cli.common import MODEL_OPTION, SINGLE_MODEL_OPTION, common_options, models
+from regensus.model.assembly import MODEL_NAMES
+
+__all__ = ["calibrate", "freq", "params"]
+
+_PARAMETER_SECTIONS = ("vehicle", "harvester", "derived")
+
+
+# --- params ------------------------------------------------------------------------------
+
+def _modes(parameters) -> dict:
+    """Natural frequencies, damping ratios and real poles of every model."""
+    from regensus.model.assembly import build_model
+    from regensus.model.modal import modal_analysis
+
+    modal = {}
+    for name in MODEL_NAMES:
+        analysis = modal_analysis(build_model(name, parameters))
+        oscillatory = analysis.oscillatory_modes
+        modal[name] = {
+            "natural_frequency_hz": [m.natural_frequency_hz for m in oscillatory],
+            "damping_ratio": [m.damping_ratio for m in oscillatory],
+            "dominant_dof": [m.dominant_dof for m in oscillatory],
+            "undamped_frequency_hz": analysis.undamped_frequencies_hz,
+            "real_poles_1_per_s": [-2 * np.pi * m.natural_frequency_hz
+                                   for m in analysis.modes if not m.oscillatory],
+        }
+    return modal
+
+
+def _params_text(data: dict) -> list[str]:
+    lines = []
+    for section in _PARAMETER_SECTIONS:
+        lines.append(f"[{section}]")
+        for key, value in data[section].items():
+            shown = f"{value:.6g}" if isinstance(value, float) else f"{value}"
+            lines.append(f"  {key:34s} {shown}")
+    lines.append("[modes]  natural frequency [Hz] (damping ratio, dominant freedom)")
+    for name, m in data["modes"].items():
+        parts = [f"{f:.3f} ({z:.3f}, {d})" for f, z, d in
+                 zip(m["natural_frequency_hz"], m["damping_ratio"], m["dominant_dof"])]
+        lines.append(f"  {name:8s} " + "; ".join(parts))
+    return lines
+
+
+def _write_params(out, data: dict) -> str:
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv, write_json
+
+    write_json(out / "params.json", data)
+    rows = [(section, key, value) for section in _PARAMETER_SECTIONS
+            for key, value in data[section].items()]
+    write_csv(out / "params.csv", {"section": [r[0] for r in rows], "name": [r[1] for r in rows],
+                                   "value": [r[2] for r in rows]},
+              "resolved parameters and derived values (SI units, as in the names)")
+    fig = plots.plot_modal_frequencies(data["modes"])
+    save_figure(fig, out / "params_modes.png")
+    plots.close(fig)
+    return f"wrote params.json, params.csv and params_modes.png to {out}"
+
+
+@click.command()
+@common_options
+def params(ctx):
+    """Resolved parameters, derived values and natural frequencies of each model."""
+    data = ctx.parameters.to_dict()
+    data["modes"] = _modes(ctx.parameters)
+    lines = _params_text(data)
+    out = ctx.output_dir()
+    if out is not None:
+        lines.append(_write_params(out, data))
+    ctx.emit(data, "\n".join(lines))
+
+
+# --- freq --------------------------------------------------------------------------------
+
+def _cog_parameters(ctx, cog):
+    """The parameters with the COG moved to Fig. 11's position `cog` (None: unchanged)."""
+    from regensus.parameters import ParameterSet
+
+    params = ctx.parameters
+    if cog is None:
+        return params
+    explicit = [a for a in ctx.assignments if a.split("=")[0].strip().startswith("vehicle.cog_")]
+    from_file = ctx.vehicle_file and (params.vehicle.cog_to_front_axle_m is not None
+                                      or params.vehicle.cog_to_left_track_m is not None)
+    if explicit or from_file:
+        raise checks.invalid("--cog", cog, "must not be combined with explicit COG distances "
+                             "(vehicle.cog_to_front_axle_m / cog_to_left_track_m); give one "
+                             "or the other")
+    return ParameterSet(params.vehicle.with_cog(cog), params.harvester)
+
+
+def _transmissibility_dict(r) -> dict:
+    return {
+        "model": r.model_name,
+        "excited_wheel": r.excitation,
+        "frequency_hz": r.frequency_hz,
+        "power_w_per_m2": r.per_rsa_w_per_m2,
+        "total_w_per_m2": r.total_w_per_m2,
+        "peaks": [{"frequency_hz": p.frequency_hz, "total_w_per_m2": p.total_w_per_m2}
+                  for p in r.peaks],
+    }
+
+
+def _write_freq(out, f, results: dict, cog) -> str:
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv
+
+    suffix = f"_cog_{cog}" if cog else ""
+    for name, r in results.items():
+        columns = {"frequency_hz": r.frequency_hz}
+        columns.update({f"power_{c}_w_per_m2": v for c, v in r.per_rsa_w_per_m2.items()})
+        columns["total_w_per_m2"] = r.total_w_per_m2
+        write_csv(out / f"freq_{name}{suffix}.csv", columns,
+                  f"{name} model, wheel {r.excitation} excited: mean harvested power / Y^2")
+        fig = plots.plot_transmissibility(r)
+        save_figure(fig, out / f"freq_{name}{suffix}.png")
+        plots.close(fig)
+    if tuple(results) == MODEL_NAMES:
+        from regensus.studies.frequency import ModelComparison
+
+        fig = plots.plot_fig7(ModelComparison(f, results))
+        save_figure(fig, out / "freq_models.png")
+        plots.close(fig)
+    return f"wrote CSV and PNG files to {out}"
+
+
+@click.command()
+@click.option("--model", "model_name", type=MODEL_OPTION, default="full",
+              show_default=True, help="Model; 'all' compares them (Fig. 7).")
+@click.option("--wheel", default=None,
+              help="Excited wheel (Q; F or R; FL, FR, RL or RR). Default: the paper's (Q, F, FR).")
+@click.option("--fmin", type=float, default=0.0, show_default=True, help="Lowest frequency [Hz].")
+@click.option("--fmax", type=float, default=25.0, show_default=True, help="Highest frequency [Hz].")
+@click.option("--points", type=int, default=2501, show_default=True, help="Number of frequencies.")
+@click.option("--cog", type=click.Choice(("centre", "a", "b", "c"), case_sensitive=False), default=None,
+              help="COG position of Fig. 11 (a right, b front, c front right; by half the "
+                   "distance from the centre). Explicit distances: --set vehicle.cog_to_front_axle_m=...")
+@common_options
+def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
+    """Power output transmissibility [W/m^2] per RSA and in total (Figs 7, 8, 12, 13)."""
+    from regensus.model.assembly import build_model
+    from regensus.solvers.frequency import frequency_grid, power_transmissibility
+
+    f = frequency_grid(fmin, fmax, points)
+    params = _cog_parameters(ctx, cog)
+    names = models(model_name)
+    if model_name == "all" and wheel is not None:
+        raise checks.invalid("--wheel", wheel, "must not be combined with --model all (each "
+                             "model is excited under its paper wheel: Q, F, FR)")
+    results = {}
+    for name in names:
+        model = build_model(name, params)
+        if wheel is not None:
+            model.corner_index(wheel)  # validates the name for this model
+        results[name] = power_transmissibility(model, f, wheel=wheel)
+    if len(names) == 1:
+        data = _transmissibility_dict(results[names[0]])
+    else:
+        data = {"frequency_hz": f, **{n: _transmissibility_dict(r) for n, r in results.items()}}
+    if cog is not None:
+        data["cog"] = cog
+    lines = []
+    for name, r in results.items():
+        peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
+        lines.append(f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}")
+    out = ctx.output_dir()
+    if out is not None:
+        lines.append(_write_freq(out, f, results, cog))
+    ctx.emit(data, "\n".join(lines))
+
+
+# --- calibrate ---------------------------------------------------------------------------
+
+def _write_calibration(out, data: dict, model_name: str, parameter: str, before_params,
+                       result) -> None:
+    from regensus.model.assembly import build_model
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv, write_json
+    from regensus.solvers.frequency import frequency_grid, power_transmissibility
+
+    write_json(out / "calibration.json", data)
+    grid = frequency_grid()
+    before = power_transmissibility(build_model(model_name, before_params), grid)
+    after = power_transmissibility(build_model(model_name, result.parameters), grid)
+    write_csv(out / "calibration.csv", {"frequency_hz": grid,
+                                        "total_before_w_per_m2": before.total_w_per_m2,
+                                        "total_after_w_per_m2": after.total_w_per_m2},
+              f"{model_name} model: total power transmissibility before and after solving "
+              f"{parameter}")
+    fig = plots.plot_calibration(before, after, parameter, result.initial_value, result.value)
+    save_figure(fig, out / "calibration.png")
+    plots.close(fig)
+
+
+@click.command()
+@click.option("--target-peak-hz", type=float, required=True, help="Wanted main power peak [Hz].")
+@click.option("--model", "model_name", type=SINGLE_MODEL_OPTION, default="quarter",
+              show_default=True, help="Model whose main peak is placed.")
+@click.option("--parameter", default="harvester.flywheel_inertia_kg_m2", show_default=True,
+              help="The parameter to solve for, section.key.")
+@common_options
+def calibrate(ctx, target_peak_hz, model_name, parameter):
+    """Solve for one parameter that puts the main power peak at a target frequency."""
+    from regensus.studies.calibration import calibrate_peak
+
+    result = calibrate_peak(target_peak_hz, model_name, parameter, ctx.parameters)
+    data = {
+        "parameter": result.parameter,
+        "value": result.value,
+        "initial_value": result.initial_value,
+        "model": result.model_name,
+        "target_peak_hz": result.target_peak_hz,
+        "achieved_peak_hz": result.achieved_peak_hz,
+        "derived": result.parameters.to_dict()["derived"],
+    }
+    out = ctx.output_dir()
+    if out is not None:
+        _write_calibration(out, data, model_name, parameter, ctx.parameters, result)
+    ctx.emit(data, f"{result.parameter} = {result.value:.6g} puts the {result.model_name} model's "
+                   f"main power peak at {result.achieved_peak_hz:.6g} Hz "
+                   f"(was {result.initial_value:.6g})")
