@@ -7,7 +7,7 @@ Run as a plain script::
 
 It times, in one process and on the same state space and input:
 
-* :class:`regensus.solvers.lti.core.LTISimulator` (outputs kept, and a totals-only run with exact
+* :class:`regensus.solvers.lti.LTISimulator` (outputs kept, and a totals-only run with exact
   quadratic integrals, both on the automatically chosen path and on the blocked path);
 * ``scipy.signal.lsim(..., interp=True)`` (same FOH input model);
 * ``scipy.integrate.solve_ivp(method="Radau", rtol=1e-6, jac=A)`` on a short slice,
@@ -35,7 +35,7 @@ import numpy as np
 import scipy.integrate
 import scipy.signal
 
-from regensus.solvers.lti.core import LTISimulator, output_quadratic_form
+from regensus.solvers.lti import LTISimulator, output_quadratic_form
 
 __all__ = ["StateSpace", "stand_in_full_vehicle", "project_full_vehicle", "smooth_road_input",
            "main"]

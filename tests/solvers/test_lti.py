@@ -1,4 +1,4 @@
-"""Tests of regensus.solvers.lti.core: exact FOH simulation, streaming and exact quadratic integrals."""
+"""Tests of regensus.solvers.lti: exact FOH simulation, streaming and exact quadratic integrals."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import scipy.linalg
 import scipy.signal
 
 from regensus.errors import InputError
-from regensus.solvers.lti.core import (
+from regensus.solvers.lti import (
     DiscreteFOH,
     LTIResult,
     LTISimulator,
@@ -443,7 +443,7 @@ def test_stream_and_option_errors(chain):
 
 
 def test_reachable_basis_of_two_identical_subsystems_driven_alike():
-    from regensus.solvers.lti.core import reachable_basis
+    from regensus.solvers.lti import reachable_basis
 
     # Two identical damped oscillators with a stiff first-order lag each, one shared input.
     one = np.array([[0.0, 1.0, 0.0], [-400.0, -2.0, 1.0], [0.0, 0.0, -2e5]])

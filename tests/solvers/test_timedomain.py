@@ -1,6 +1,6 @@
 """Tests of the time-domain simulator (:mod:`regensus.solvers.timedomain`).
 
-The exact FOH solver (:mod:`regensus.solvers.lti.core`) is tested here only through the simulator's
+The exact FOH solver (:mod:`regensus.solvers.lti`) is tested here only through the simulator's
 public API. The checks are chosen to expose a wrong model or a wrong solver, not only a
 crash:
 

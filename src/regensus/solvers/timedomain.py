@@ -1,7 +1,7 @@
 """Time-domain simulation of a suspension model, with an exact energy account.
 
 The model's state space is discretized exactly with first-order-hold inputs
-(:mod:`regensus.solvers.lti.core`), so the electrical pole near -2e5 1/s needs no micro-steps. Every
+(:mod:`regensus.solvers.lti`), so the electrical pole near -2e5 1/s needs no micro-steps. Every
 energy and mean power is an exact integral of a quadratic form of ``w = [x; u; d]``
 (state, input, input slope of the step): the account closes to rounding.
 
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from regensus.errors import InputError
-from regensus.solvers.lti.core import LTISimulator, reachable_basis
+from regensus.solvers.lti import DEFAULT_CHUNK_SIZE, LTISimulator, reachable_basis
 from regensus.model.assembly import SuspensionModel
 from regensus.excitation.wheel_inputs import WheelInputs
 
@@ -131,7 +131,7 @@ class TimeDomainSimulator:
     step_s : float
         Sample step of the inputs [s].
     method : {"auto", "modal", "blocked"}
-        Propagation method of :class:`regensus.solvers.lti.core.LTISimulator`.
+        Propagation method of :class:`regensus.solvers.lti.LTISimulator`.
     """
 
     def __init__(self, model: SuspensionModel, step_s: float, method: str = "auto",
@@ -178,7 +178,7 @@ class TimeDomainSimulator:
 
         With identical inputs under some wheels (e.g. left = right on a one-track road) the
         inputs are merged (u = P u_g) and only the subspace ``x = U x_r`` they can reach
-        from rest is simulated (:func:`regensus.solvers.lti.core.reachable_basis`); every quadratic form
+        from rest is simulated (:func:`regensus.solvers.lti.reachable_basis`); every quadratic form
         is mapped onto ``[x_r; u_g; d_g]``. None when nothing is gained.
         """
         if groups in self._reduced:
@@ -320,7 +320,6 @@ class TimeDomainSimulator:
         start_m : float, optional
             Road position of the front axle at t = 0 (default: rear axle at the road origin).
         """
-        from regensus.solvers.lti.core import DEFAULT_CHUNK_SIZE
         from regensus.excitation.wheel_inputs import drive_sampler_function, identical_wheel_groups
 
         if not np.isfinite(duration_s) or duration_s <= self.step_s:

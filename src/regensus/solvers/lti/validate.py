@@ -1,0 +1,190 @@
+"""Input checks of the LTI solver: system matrices, time step, quadratic forms, sample indices.
+
+Every check returns the cleaned value and raises :class:`~regensus.errors.InputError` with
+a one-line message. The other modules of :mod:`regensus.solvers.lti` validate their
+arguments here, so each rule is stated once.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from regensus.checks import format_value
+from regensus.errors import InputError
+
+__all__ = [
+    "real_matrix",
+    "system_matrices",
+    "time_step",
+    "symmetric_form",
+    "named_forms",
+    "sample_index",
+]
+
+
+def real_matrix(name: str, value: Any, shape: tuple[int | None, int | None],
+                rule: str = "to match the other system matrices") -> np.ndarray:
+    """`value` as a finite float 2-D array of the given shape.
+
+    Parameters
+    ----------
+    name : str
+        Name of the matrix in the error message ("A", "C", ...).
+    value : array_like
+        The matrix.
+    shape : tuple of (int or None, int or None)
+        Required number of rows and columns; None accepts any length.
+    rule : str, optional
+        Why the lengths are required, appended to the message; default "to match the other
+        system matrices".
+
+    Returns
+    -------
+    ndarray, shape (rows, columns)
+        A new float array.
+    """
+    try:
+        arr = np.array(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name}={format_value(value)} is not numeric; it must be a real matrix") from exc
+    if arr.ndim != 2:
+        raise InputError(f"{name} has shape {arr.shape}; it must be a 2-D matrix")
+    for axis, want in enumerate(shape):
+        if want is not None and arr.shape[axis] != want:
+            raise InputError(
+                f"{name} has shape {arr.shape}; axis {axis} must have length {want} {rule}"
+            )
+    if not np.all(np.isfinite(arr)):
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+        raise InputError(f"{name}[{bad[0]}, {bad[1]}]={float(arr[bad])!r} is not finite; "
+                         f"system matrices must be finite")
+    return arr
+
+
+def time_step(step_s: Any) -> float:
+    """`step_s` as a finite float > 0.
+
+    Parameters
+    ----------
+    step_s : float
+        Sample step, s.
+
+    Returns
+    -------
+    float
+    """
+    if isinstance(step_s, bool) or not isinstance(step_s, numbers.Real):
+        raise InputError(f"step_s={format_value(step_s)} is not a real number; "
+                         f"it must be a finite time step > 0 s")
+    value = float(step_s)
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(f"step_s={value!r} is invalid; the time step must be finite and > 0 s")
+    return value
+
+
+def system_matrices(A: Any, B: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``(A, B)`` checked: ``A`` square with at least one state, ``B`` with as many rows.
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        State matrix, 1/s.
+    B : array_like, shape (n, m)
+        Input matrix, at least one column.
+
+    Returns
+    -------
+    A, B : ndarray
+    """
+    A = real_matrix("A", A, (None, None))
+    n = A.shape[0]
+    if A.shape[1] != n or n == 0:
+        raise InputError(f"A has shape {A.shape}; it must be square with at least one state")
+    B = real_matrix("B", B, (n, None))
+    if B.shape[1] == 0:
+        raise InputError(f"B has shape {B.shape}; the system needs at least one input column")
+    return A, B
+
+
+def symmetric_form(name: str, Q: Any, size: int) -> np.ndarray:
+    """`Q` checked to be a symmetric (size, size) matrix, returned exactly symmetrized.
+
+    Parameters
+    ----------
+    name : str
+        Name of the form in the error message.
+    Q : array_like, shape (size, size)
+        The weight of a quadratic form; asymmetry up to 1e-12 of its largest entry is
+        rounding and is removed.
+    size : int
+        Required size (``n + 2m`` for a form on ``w = [x; u; d]``).
+
+    Returns
+    -------
+    ndarray, shape (size, size)
+        ``(Q + Q^T) / 2``.
+    """
+    Q = real_matrix(f"quadratic form {name!r}", Q, (size, size), "(n + 2m for w = [x; u; d])")
+    scale = float(np.max(np.abs(Q))) if Q.size else 0.0
+    asym = float(np.max(np.abs(Q - Q.T))) if Q.size else 0.0
+    if asym > 1e-12 * scale:
+        raise InputError(
+            f"quadratic form {name!r} is not symmetric (max |Q - Q^T| = {asym:.3g}); "
+            f"it must be symmetric, size n + 2m = {size}"
+        )
+    return 0.5 * (Q + Q.T)
+
+
+def named_forms(quadratic_forms: Any, size: int) -> dict[str, np.ndarray]:
+    """A mapping of names to quadratic forms, each checked by :func:`symmetric_form`.
+
+    Parameters
+    ----------
+    quadratic_forms : mapping of str to array_like, or None
+        Named weights on ``w = [x; u; d]``; None gives no forms.
+    size : int
+        Size ``n + 2m`` of every form.
+
+    Returns
+    -------
+    dict of str to ndarray
+    """
+    if quadratic_forms is None:
+        return {}
+    if not isinstance(quadratic_forms, Mapping):
+        raise InputError(f"quadratic_forms={format_value(quadratic_forms)} is not a mapping; it must map "
+                         f"names to symmetric ({size}, {size}) matrices")
+    forms = {}
+    for name, Q in quadratic_forms.items():
+        if not isinstance(name, str):
+            raise InputError(f"quadratic form name {name!r} is not a string; names must be str")
+        forms[name] = symmetric_form(name, Q, size)
+    return forms
+
+
+def sample_index(name: str, value: Any, allow_none: bool = False) -> int | None:
+    """`value` as a sample index (an integer >= 0).
+
+    Parameters
+    ----------
+    name : str
+        Name of the index in the error message.
+    value : int or None
+        The index.
+    allow_none : bool, optional
+        Accept None (returned as is), default False.
+
+    Returns
+    -------
+    int or None
+    """
+    if value is None and allow_none:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
+        raise InputError(f"{name}={format_value(value)} is invalid; it must be a sample index >= 0")
+    return int(value)
