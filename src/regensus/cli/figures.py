@@ -19,7 +19,22 @@ __all__ = ["figure", "reproduce"]
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @common_options
 def figure(ctx, numbers, realizations, seed, quiet):
-    """Make figures of the paper by number (7-15, 17): PNG, SVG and CSV into --out."""
+    """Make figures of the paper by number (7-15, 17): PNG, SVG and CSV into --out.
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options (``--out`` is required).
+    numbers : tuple of int
+        Figure numbers of the paper.
+    realizations : int
+        Road realizations for Fig. 17 (>= 2); default 100.
+    seed : int
+        Seed of the road realizations; default 1.
+    quiet : bool
+        No progress bar.
+    """
     from regensus.output.figures import FIGURES, StudyCache, make_figure
     from regensus.studies.montecarlo import check_realizations
 
@@ -53,7 +68,22 @@ def figure(ctx, numbers, realizations, seed, quiet):
 @click.option("--quiet", is_flag=True, help="No progress display.")
 @common_options
 def reproduce(ctx, realizations, seed, workers, quiet):
-    """Run every analysis of the paper: figures (PNG, SVG, CSV), summary.json, report.html."""
+    """Run every analysis of the paper: figures (PNG, SVG, CSV), summary.json, report.html.
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options (``--out`` is required).
+    realizations : int
+        Road realizations per case for Fig. 17 (>= 2); default 100.
+    seed : int
+        Seed of the road realizations; default 1.
+    workers : int or None
+        Processes for the Monte Carlo (>= 1); None, the default, is one per core.
+    quiet : bool
+        No progress display.
+    """
     from regensus.output.reproduce import reproduce as run
     from regensus.studies.montecarlo import check_realizations
 

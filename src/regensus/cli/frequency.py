@@ -70,7 +70,14 @@ def _write_params(out, data: dict) -> str:
 @click.command()
 @common_options
 def params(ctx):
-    """Resolved parameters, derived values and natural frequencies of each model."""
+    """Resolved parameters, derived values and natural frequencies of each model.
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    """
     data = ctx.parameters.to_dict()
     data["modes"] = _modes(ctx.parameters)
     lines = _params_text(data)
@@ -147,7 +154,24 @@ def _write_freq(out, f, results: dict, cog) -> str:
                    "distance from the centre). Explicit distances: --set vehicle.cog_to_front_axle_m=...")
 @common_options
 def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
-    """Power output transmissibility [W/m^2] per RSA and in total (Figs 7, 8, 12, 13)."""
+    """Power output transmissibility [W/m^2] per RSA and in total (Figs 7, 8, 12, 13).
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    model_name : str
+        A model name or ``"all"``; default ``"full"``.
+    wheel : str or None
+        Excited wheel; None, the default, is the paper's (Q, F, FR).
+    fmin, fmax : float
+        Frequency range [Hz]; default 0 to 25.
+    points : int
+        Number of frequencies; default 2501.
+    cog : {"centre", "a", "b", "c"} or None
+        COG position of Fig. 11; None keeps the parameters' COG.
+    """
     from regensus.model.assembly import build_model
     from regensus.solvers.frequency import frequency_grid, power_transmissibility
 
@@ -210,7 +234,21 @@ def _write_calibration(out, data: dict, model_name: str, parameter: str, before_
               help="The parameter to solve for, section.key.")
 @common_options
 def calibrate(ctx, target_peak_hz, model_name, parameter):
-    """Solve for one parameter that puts the main power peak at a target frequency."""
+    """Solve for one parameter that puts the main power peak at a target frequency.
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    target_peak_hz : float
+        Wanted main power peak [Hz].
+    model_name : str
+        The model whose main peak is placed; default ``"quarter"``.
+    parameter : str
+        ``section.key`` of the parameter solved for; default
+        ``harvester.flywheel_inertia_kg_m2``.
+    """
     from regensus.studies.calibration import calibrate_peak
 
     result = calibrate_peak(target_peak_hz, model_name, parameter, ctx.parameters)

@@ -14,6 +14,23 @@ class ProgressBar:
     Nothing is shown until `delay_s` has passed, so short runs stay quiet; `enabled=False`
     (``--json``/``--quiet``) silences it. On a terminal the line is redrawn in place;
     elsewhere (a log file, CI) a line is printed at most every `log_every_s` seconds.
+
+    Parameters
+    ----------
+    total : int
+        Units of work in the run (at least 1 is assumed).
+    label : str, optional
+        What is counted, shown after the count; default none.
+    enabled : bool, optional
+        False shows nothing; default True.
+    delay_s : float, optional
+        Quiet time before the first line [s]; default 2.
+    stream : file-like, optional
+        Where the bar is written; default ``sys.stderr``.
+    width : int, optional
+        Characters of the bar; default 30.
+    log_every_s : float, optional
+        Least time between lines when `stream` is not a terminal [s]; default 10.
     """
 
     def __init__(self, total: int, label: str = "", enabled: bool = True, delay_s: float = 2.0,
@@ -31,7 +48,15 @@ class ProgressBar:
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
 
     def update(self, done: int, total: int | None = None) -> None:
-        """Report `done` of `total`; ``done == 0`` (the work starts now) restarts the clock."""
+        """Report `done` of `total`; ``done == 0`` (the work starts now) restarts the clock.
+
+        Parameters
+        ----------
+        done : int
+            Units finished so far.
+        total : int, optional
+            A new total (the work turned out larger or smaller); default unchanged.
+        """
         if total is not None:
             self.total = max(1, int(total))
         if done == 0:

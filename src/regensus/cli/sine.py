@@ -36,7 +36,24 @@ def _speeds(text: str) -> list[float]:
               "frequency response.")
 @common_options
 def sine(ctx, model_name, speeds, amplitude, wavelength, method):
-    """Total averaged harvested power against speed on a sine road (Figs 9, 10)."""
+    """Total averaged harvested power against speed on a sine road (Figs 9, 10).
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    model_name : str
+        A model name or ``"all"``; default ``"all"``.
+    speeds : str
+        Comma-separated constant speeds [m/s]; default ``"1,5,10,15,20,25,30"``.
+    amplitude : float
+        Sine road amplitude [m]; default 0.03.
+    wavelength : float
+        Sine road wavelength [m]; default 1.
+    method : {"time", "frequency"}
+        Exact time simulation or the steady-state frequency response; default ``"time"``.
+    """
     from regensus.studies.sine import sine_speed_study
 
     names = models(model_name)
