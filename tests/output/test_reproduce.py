@@ -47,7 +47,8 @@ EXPECTED_COLUMNS = {
     8: ["frequency_hz"] + [f"full_{rsa}_w_per_m2" for rsa in RSAS] + ["full_total_w_per_m2"],
     9: ["distance_m", "elevation_m"],
     10: ["speed_m_per_s"] + [name for m in MODELS
-                             for name in (f"{m}_total_power_w", f"{m}_vehicle_scaled_power_w")],
+                             for name in (f"{m}_total_power_w", f"{m}_vehicle_scaled_power_w")]
+        + ["method"],
     11: ["position", "cog_to_front_axle_m", "cog_to_rear_axle_m", "cog_to_left_track_m",
          "cog_to_right_track_m"],
     12: _COG_COLUMNS,
@@ -56,7 +57,7 @@ EXPECTED_COLUMNS = {
     15: ["cycle", "time_s", "speed_m_per_s"],
     17: FIG17_COLUMNS,
 }
-TEXT_COLUMNS = {11: {"position"}, 15: {"cycle"}, 17: {"road_class", "cycle", "model"}}
+TEXT_COLUMNS = {10: {"method"}, 11: {"position"}, 15: {"cycle"}, 17: {"road_class", "cycle", "model"}}
 
 
 def promised_files() -> set[str]:

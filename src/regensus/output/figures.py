@@ -1,42 +1,61 @@
 """The paper's figures: run the study behind each, write its PNG, SVG and CSV.
 
-Every figure writes ``figNN.png``, ``figNN.svg`` and ``figNN.csv`` (the numbers behind it;
-columns in ``docs/cli.md``) into the output directory, each written then renamed.
+Each figure is one function registered under its number (:data:`FIGURES` says what each
+shows); :func:`make_figure` runs it and writes ``figNN.png``, ``figNN.svg`` and
+``figNN.csv`` (the numbers behind it; columns in ``docs/cli.md``) into the output
+directory, each written then renamed. Studies that several figures share run once, in a
+:class:`StudyCache`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
-from regensus.output import plots
-from regensus.excitation.cycles import load_cycle
 from regensus.errors import InputError
+from regensus.excitation.cycles import load_cycle
+from regensus.model.assembly import MODEL_NAMES
+from regensus.output import plots
 from regensus.output.files import save_figure, write_csv
 from regensus.parameters import ParameterSet
 
-__all__ = ["FIGURES", "FigureOutput", "make_figure", "StudyCache"]
+__all__ = ["FIGURES", "FigureOutput", "make_figure", "StudyCache", "SINE_CURVE_SPEEDS_M_PER_S"]
 
-#: Figure numbers this module makes, with what each shows.
-FIGURES = {
-    7: "total power transmissibility: full vs quarter, full vs half",
-    8: "power transmissibility of each RSA of the full model (front right excited)",
-    9: "the sine road profile",
-    10: "total averaged harvested power vs speed on the sine road",
-    11: "top view of the COG positions a, b, c",
-    12: "power transmissibility of each RSA for the COG positions",
-    13: "total power transmissibility for the COG positions",
-    14: "ISO 8608 road classes A, C, E as time histories at 20 km/h",
-    15: "speed traces of NEDC, HWFET, FTP-75",
-    17: "cycle-averaged power with 99 % confidence: classes A, C, E x NEDC, HWFET, FTP-75",
-}
+#: Figure numbers this module makes, with what each shows (filled by the registry below).
+FIGURES: dict[int, str] = {}
+
+#: Speeds of Fig. 10's exact steady-state curve [m/s]: 0.5 to 30 m/s in steps of 0.05 m/s
+#: (591 speeds), so the curve resolves the peak near 8.6 m/s and passes through the paper's
+#: speeds 1, 5, 10, ..., 30 m/s exactly.
+SINE_CURVE_SPEEDS_M_PER_S = np.arange(10, 601) / 20.0
 
 
 @dataclass
 class StudyCache:
-    """Studies shared by several figures (Figs 7 and 8; 12 and 13), run once."""
+    """Studies shared by several figures (Figs 7 and 8; 12 and 13; 10 and the claims), run once.
+
+    Parameters
+    ----------
+    parameters : ParameterSet
+        Vehicle and harvester.
+    realizations : int, default 100
+        Road realizations per case of the cycle study (Fig. 17).
+    seed : int, default 1
+        Seed of the road realizations (Figs 14, 17).
+    confidence : float, default 0.99
+        Confidence level of Fig. 17's intervals.
+    workers : int, optional
+        Processes for the Monte Carlo (default one per core).
+    progress : callable, optional
+        ``progress(done, total)`` during the Monte Carlo.
+    sine_method : {"time", "frequency"}, default "time"
+        Method of the sine study at the paper's speeds (Fig. 10's markers).
+    sine_amplitude_m, sine_wavelength_m : float, default 0.03 and 1.0
+        The sine road [m].
+    """
 
     parameters: ParameterSet
     realizations: int = 100
@@ -50,21 +69,25 @@ class StudyCache:
     _store: dict = field(default_factory=dict)
 
     def get(self, key, build):
+        """The result stored under `key`, built by calling `build()` the first time."""
         if key not in self._store:
             self._store[key] = build()
         return self._store[key]
 
     def models(self):
+        """Power transmissibility of the quarter, half and full models (Figs 7, 8)."""
         from regensus.studies.frequency import compare_models
 
         return self.get("models", lambda: compare_models(self.parameters))
 
     def cog(self):
+        """The full model for the COG positions (Figs 11, 12, 13)."""
         from regensus.studies.frequency import compare_cog_positions
 
         return self.get("cog", lambda: compare_cog_positions(self.parameters))
 
     def sine(self):
+        """The sine-road study at the paper's speeds by ``sine_method`` (Fig. 10's markers)."""
         from regensus.studies.sine import sine_speed_study
 
         return self.get("sine", lambda: sine_speed_study(amplitude_m=self.sine_amplitude_m,
@@ -72,7 +95,16 @@ class StudyCache:
                                                          method=self.sine_method,
                                                          parameters=self.parameters))
 
+    def sine_curve(self):
+        """The exact steady state on :data:`SINE_CURVE_SPEEDS_M_PER_S` (Fig. 10's curve)."""
+        from regensus.studies.sine import sine_speed_study
+
+        return self.get("sine_curve", lambda: sine_speed_study(
+            speeds_m_per_s=SINE_CURVE_SPEEDS_M_PER_S, amplitude_m=self.sine_amplitude_m,
+            wavelength_m=self.sine_wavelength_m, method="frequency", parameters=self.parameters))
+
     def cycles(self):
+        """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
         from regensus.studies.cycle import run_cycle_study
 
         def build():
@@ -84,6 +116,20 @@ class StudyCache:
 
 @dataclass(frozen=True)
 class FigureOutput:
+    """The files of one figure and what the summary says about it.
+
+    Parameters
+    ----------
+    number : int
+        The paper's figure number.
+    png, svg, csv : Path
+        The written image files and the CSV of the numbers behind the figure.
+    caption : str
+        Starts with ``Fig. N:``.
+    data : dict
+        Key numbers of the figure (``summary.json``).
+    """
+
     number: int
     png: Path
     svg: Path
@@ -92,11 +138,59 @@ class FigureOutput:
     data: dict
 
 
-def _save(fig, out: Path, stem: str) -> tuple[Path, Path]:
-    png = save_figure(fig, out / f"{stem}.png")
-    svg = save_figure(fig, out / f"{stem}.svg")
-    plots.close(fig)
-    return png, svg
+@dataclass(frozen=True)
+class _Drawn:
+    """What a figure function returns: the matplotlib figure and what goes into the files."""
+
+    figure: object
+    columns: dict
+    caption: str
+    data: dict
+
+
+_MAKERS: dict[int, Callable[[StudyCache], _Drawn]] = {}
+
+
+def _figure(number: int, description: str):
+    """Register the decorated function as the maker of figure `number`."""
+    def register(make):
+        FIGURES[number] = description
+        _MAKERS[number] = make
+        return make
+    return register
+
+
+def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
+    """Run the study behind figure `number` and write its PNG, SVG and CSV.
+
+    Parameters
+    ----------
+    number : int
+        A key of :data:`FIGURES`.
+    out : Path
+        Existing, writable output directory.
+    cache : StudyCache
+        Studies already run (shared between figures) and the settings of the rest.
+
+    Returns
+    -------
+    FigureOutput
+
+    Raises
+    ------
+    InputError
+        If `number` is not a figure this tool makes.
+    """
+    if number not in FIGURES:
+        raise InputError(f"figure = {number!r}: unknown; this tool makes figures "
+                         f"{', '.join(str(k) for k in FIGURES)} (Fig. 16 is the paper's flow diagram)")
+    drawn = _MAKERS[number](cache)
+    stem = f"fig{number:02d}"
+    png = save_figure(drawn.figure, out / f"{stem}.png")
+    svg = save_figure(drawn.figure, out / f"{stem}.svg")
+    plots.close(drawn.figure)
+    csv = write_csv(out / f"{stem}.csv", drawn.columns, drawn.caption)
+    return FigureOutput(number, png, svg, csv, drawn.caption, drawn.data)
 
 
 def _transmissibility_columns(results, prefix_by_key) -> dict:
@@ -110,128 +204,182 @@ def _transmissibility_columns(results, prefix_by_key) -> dict:
     return columns
 
 
-def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
-    """Run the study behind figure `number` (see :data:`FIGURES`) and write its files."""
-    if number not in FIGURES:
-        raise InputError(f"figure {number!r}: unknown; this tool makes figures "
-                         f"{', '.join(str(k) for k in FIGURES)} (Fig. 16 is the paper's flow diagram)")
-    stem = f"fig{number:02d}"
-    params = cache.parameters
-    if number == 7:
-        comparison = cache.models()
-        fig = plots.plot_fig7(comparison)
-        columns = {"frequency_hz": comparison.frequency_hz}
-        for name, r in comparison.results.items():
-            columns[f"{name}_total_w_per_m2"] = r.total_w_per_m2
-        data = {name: {"excited_wheel": r.excitation,
-                       "peaks": [(p.frequency_hz, p.total_w_per_m2) for p in r.peaks]}
-                for name, r in comparison.results.items()}
-        caption = ("Fig. 7: total power output transmissibility (mean harvested power over the squared "
-                   "road amplitude) with one wheel excited: (a) full vs quarter, (b) full vs half.")
-    elif number == 8:
-        full = cache.models()["full"]
-        fig = plots.plot_fig8(full)
-        columns = _transmissibility_columns({"full": full}, lambda k: k)
-        data = {"peaks": [(p.frequency_hz, p.total_w_per_m2) for p in full.peaks]}
-        caption = "Fig. 8: power transmissibility of each RSA of the full model, front right wheel excited."
-    elif number == 9:
-        from regensus.excitation.roads import SineRoad
+def _peaks(result) -> list:
+    return [(p.frequency_hz, p.total_w_per_m2) for p in result.peaks]
 
-        road = SineRoad(cache.sine_amplitude_m, cache.sine_wavelength_m)
-        fig = plots.plot_fig9(road.amplitude_m, road.wavelength_m)
-        s = np.linspace(0.0, 5.0, 501)
-        columns = {"distance_m": s, "elevation_m": road.evaluate(s, 0)[0]}
-        data = {"amplitude_m": road.amplitude_m, "wavelength_m": road.wavelength_m}
-        caption = (f"Fig. 9: the sine road, amplitude {road.amplitude_m:g} m, wavelength "
-                   f"{road.wavelength_m:g} m, the same under left and right wheels.")
-    elif number == 10:
-        study = cache.sine()
-        fig = plots.plot_fig10(study)
-        columns = {"speed_m_per_s": study.speeds_m_per_s}
-        for name, r in study.results.items():
-            columns[f"{name}_total_power_w"] = r.total_power_w
-            columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
-        data = {name: {"total_power_w": r.total_power_w, "vehicle_scale": r.vehicle_scale}
-                for name, r in study.results.items()}
-        caption = ("Fig. 10: total averaged harvested power against speed on the sine road: full, "
-                   "2 x half and 4 x quarter (exact time-domain simulation, averaged over whole road "
-                   "periods after the transient).")
-    elif number == 11:
-        cog = cache.cog()
-        fig = plots.plot_cog_positions(cog.distances_m, params.vehicle.wheelbase_m,
-                                       params.vehicle.track_width_m)
-        positions = list(cog.distances_m)
-        columns = {"position": positions}
-        for key in ("cog_to_front_axle_m", "cog_to_rear_axle_m", "cog_to_left_track_m",
-                    "cog_to_right_track_m"):
-            columns[key] = [cog.distances_m[p][key] for p in positions]
-        data = cog.distances_m
-        caption = ("Fig. 11: top view of the centre of gravity positions: a shifted right, b shifted "
-                   "to the front, c both, each by half the distance from the geometric centre.")
-    elif number in (12, 13):
-        cog = cache.cog()
-        fig = plots.plot_fig12(cog) if number == 12 else plots.plot_fig13(cog)
-        columns = _transmissibility_columns(cog.results, lambda k: f"cog_{k}")
-        data = {p: {"peaks": [(k.frequency_hz, k.total_w_per_m2) for k in r.peaks]}
-                for p, r in cog.results.items()}
-        caption = ("Fig. 12: power transmissibility of each RSA of the full model for the COG positions, "
-                   "front right wheel excited." if number == 12 else
-                   "Fig. 13: total power transmissibility of the full model for the COG positions, "
-                   "front right wheel excited.")
-    elif number == 14:
-        from regensus.excitation.roads import RoadSpectrum, generate_road
-        from regensus.excitation.wheel_inputs import wheel_inputs
-        from regensus.model.assembly import build_model
 
-        speed = 20.0 / 3.6
-        time_s = np.arange(0.0, 10.0 + 1e-9, 1e-3)
-        quarter = build_model("quarter", params)
-        profiles = {}
-        for letter in ("A", "C", "E"):
-            road = generate_road(RoadSpectrum.from_class(letter), 80.0, 0.05, rng=cache.seed)
-            profiles[letter] = wheel_inputs(quarter, road, speed, time_s).displacement_m[:, 0]
-        fig = plots.plot_fig14(time_s, profiles, speed)
-        columns = {"time_s": time_s, **{f"class_{k}_elevation_m": v for k, v in profiles.items()}}
-        data = {k: {"rms_m": float(np.sqrt(np.mean(v ** 2)))} for k, v in profiles.items()}
-        caption = ("Fig. 14: ISO 8608 road profiles of classes A, C and E (same seed, so the classes "
-                   "differ only by scale) under a wheel at 20 km/h.")
-    elif number == 15:
-        cycles = [load_cycle(name) for name in ("NEDC", "HWFET", "FTP-75")]
-        fig = plots.plot_fig15(cycles)
-        columns = {"cycle": [], "time_s": [], "speed_m_per_s": []}
-        for c in cycles:
-            columns["cycle"] += [c.name] * c.time_s.size
-            columns["time_s"] += list(c.time_s)
-            columns["speed_m_per_s"] += list(c.speed_m_per_s)
-        data = {c.name: {"duration_s": c.duration_s, "distance_m": c.distance_m,
-                         "mean_speed_m_per_s": c.mean_speed_m_per_s,
-                         "max_speed_m_per_s": c.max_speed_m_per_s} for c in cycles}
-        caption = "Fig. 15: speed traces of the NEDC, HWFET and FTP-75 driving cycles."
-    else:  # 17
-        study = cache.cycles()
-        fig = plots.plot_fig17(study)
-        keys = ("road_class", "cycle", "model", "vehicle_scale", "mean_total_power_w", "ci_low_w",
-                "ci_high_w", "scaled_mean_total_power_w", "scaled_ci_low_w", "scaled_ci_high_w",
-                "mean_moving_power_w", "ci_moving_low_w", "ci_moving_high_w",
-                "expected_total_power_w", "expected_moving_power_w", "realizations")
-        columns = {k: [] for k in keys}
-        for (letter, cycle, model), case in study.cases.items():
-            s = case.vehicle_scale
-            row = dict(road_class=letter, cycle=cycle, model=model, vehicle_scale=s,
-                       mean_total_power_w=case.mean_total_power_w, ci_low_w=case.ci_low_w,
-                       ci_high_w=case.ci_high_w, scaled_mean_total_power_w=s * case.mean_total_power_w,
-                       scaled_ci_low_w=s * case.ci_low_w, scaled_ci_high_w=s * case.ci_high_w,
-                       mean_moving_power_w=case.mean_moving_power_w,
-                       ci_moving_low_w=case.ci_moving_low_w, ci_moving_high_w=case.ci_moving_high_w,
-                       expected_total_power_w=case.expected_total_power_w,
-                       expected_moving_power_w=case.expected_moving_power_w,
-                       realizations=case.realizations_w.size)
-            for k in keys:
-                columns[k].append(row[k])
-        data = {"realizations": study.realizations, "seed": study.seed, "confidence": study.confidence}
-        caption = (f"Fig. 17: total averaged harvested power over each cycle (stops included), mean of "
-                   f"{study.realizations} road realizations with its {100 * study.confidence:g} % "
-                   f"confidence interval; quarter x 4 and half x 2 scaled to the vehicle.")
-    png, svg = _save(fig, out, stem)
-    csv = write_csv(out / f"{stem}.csv", columns, caption)
-    return FigureOutput(number, png, svg, csv, caption, data)
+@_figure(7, "total power transmissibility: full vs quarter, full vs half")
+def _fig7(cache: StudyCache) -> _Drawn:
+    comparison = cache.models()
+    columns = {"frequency_hz": comparison.frequency_hz}
+    for name, r in comparison.results.items():
+        columns[f"{name}_total_w_per_m2"] = r.total_w_per_m2
+    data = {name: {"excited_wheel": r.excitation, "peaks": _peaks(r)}
+            for name, r in comparison.results.items()}
+    return _Drawn(plots.plot_fig7(comparison), columns,
+                  "Fig. 7: total power output transmissibility (mean harvested power over the squared "
+                  "road amplitude) with one wheel excited: (a) full vs quarter, (b) full vs half.", data)
+
+
+@_figure(8, "power transmissibility of each RSA of the full model (front right excited)")
+def _fig8(cache: StudyCache) -> _Drawn:
+    full = cache.models()["full"]
+    return _Drawn(plots.plot_fig8(full), _transmissibility_columns({"full": full}, lambda k: k),
+                  "Fig. 8: power transmissibility of each RSA of the full model, front right wheel excited.",
+                  {"peaks": _peaks(full)})
+
+
+@_figure(9, "the sine road profile")
+def _fig9(cache: StudyCache) -> _Drawn:
+    from regensus.excitation.roads import SineRoad
+
+    road = SineRoad(cache.sine_amplitude_m, cache.sine_wavelength_m)
+    s = np.linspace(0.0, 5.0, 501)
+    return _Drawn(plots.plot_fig9(road.amplitude_m, road.wavelength_m),
+                  {"distance_m": s, "elevation_m": road.evaluate(s, 0)[0]},
+                  f"Fig. 9: the sine road, amplitude {road.amplitude_m:g} m, wavelength "
+                  f"{road.wavelength_m:g} m, the same under left and right wheels.",
+                  {"amplitude_m": road.amplitude_m, "wavelength_m": road.wavelength_m})
+
+
+def _sine_rows(study, columns) -> None:
+    """Append `study`'s speeds and powers to the Fig. 10 columns, one row per speed."""
+    columns["speed_m_per_s"] += list(study.speeds_m_per_s)
+    for name, r in study.results.items():
+        columns[f"{name}_total_power_w"] += list(r.total_power_w)
+        columns[f"{name}_vehicle_scaled_power_w"] += list(r.vehicle_scale * r.total_power_w)
+    columns["method"] += [study.method] * study.speeds_m_per_s.size
+
+
+@_figure(10, "total averaged harvested power vs speed on the sine road")
+def _fig10(cache: StudyCache) -> _Drawn:
+    study, curve = cache.sine(), cache.sine_curve()
+    # One table: the paper's speeds first (as before), then the dense curve; `method` tells
+    # them apart.
+    columns = {"speed_m_per_s": []}
+    for name in study.results:
+        columns[f"{name}_total_power_w"], columns[f"{name}_vehicle_scaled_power_w"] = [], []
+    columns["method"] = []
+    _sine_rows(study, columns)
+    _sine_rows(curve, columns)
+    data = {}
+    for name, r in study.results.items():
+        c = curve.results[name]
+        k = int(np.argmax(c.total_power_w))
+        data[name] = {"total_power_w": r.total_power_w, "vehicle_scale": r.vehicle_scale,
+                      "peak_speed_m_per_s": curve.speeds_m_per_s[k],
+                      "peak_total_power_w": c.total_power_w[k]}
+    how = ("exact time-domain simulation, averaged over whole road periods after the transient"
+           if study.method == "time" else "exact steady state")
+    v = curve.speeds_m_per_s
+    largest = [n for n in MODEL_NAMES if n in data][-1]
+    caption = (f"Fig. 10: total averaged harvested power against speed on the sine road: full, "
+               f"2 x half and 4 x quarter. Lines: the exact steady state (frequency domain) at "
+               f"{v.size} speeds from {v[0]:g} to {v[-1]:g} m/s, maximum at "
+               f"{data[largest]['peak_speed_m_per_s']:.2f} m/s ({largest} model); markers: the "
+               f"paper's speeds ({how}).")
+    return _Drawn(plots.plot_fig10(study, curve), columns, caption, data)
+
+
+@_figure(11, "top view of the COG positions a, b, c")
+def _fig11(cache: StudyCache) -> _Drawn:
+    cog = cache.cog()
+    vehicle = cache.parameters.vehicle
+    positions = list(cog.distances_m)
+    columns = {"position": positions}
+    for key in ("cog_to_front_axle_m", "cog_to_rear_axle_m", "cog_to_left_track_m",
+                "cog_to_right_track_m"):
+        columns[key] = [cog.distances_m[p][key] for p in positions]
+    return _Drawn(plots.plot_cog_positions(cog.distances_m, vehicle.wheelbase_m, vehicle.track_width_m),
+                  columns,
+                  "Fig. 11: top view of the centre of gravity positions: a shifted right, b shifted "
+                  "to the front, c both, each by half the distance from the geometric centre.",
+                  cog.distances_m)
+
+
+def _cog_figure(cache: StudyCache, plot, caption: str) -> _Drawn:
+    cog = cache.cog()
+    return _Drawn(plot(cog), _transmissibility_columns(cog.results, lambda k: f"cog_{k}"), caption,
+                  {p: {"peaks": _peaks(r)} for p, r in cog.results.items()})
+
+
+@_figure(12, "power transmissibility of each RSA for the COG positions")
+def _fig12(cache: StudyCache) -> _Drawn:
+    return _cog_figure(cache, plots.plot_fig12,
+                       "Fig. 12: power transmissibility of each RSA of the full model for the COG "
+                       "positions, front right wheel excited.")
+
+
+@_figure(13, "total power transmissibility for the COG positions")
+def _fig13(cache: StudyCache) -> _Drawn:
+    return _cog_figure(cache, plots.plot_fig13,
+                       "Fig. 13: total power transmissibility of the full model for the COG positions, "
+                       "front right wheel excited.")
+
+
+@_figure(14, "ISO 8608 road classes A, C, E as time histories at 20 km/h")
+def _fig14(cache: StudyCache) -> _Drawn:
+    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.wheel_inputs import wheel_inputs
+    from regensus.model.assembly import build_model
+
+    speed = 20.0 / 3.6
+    time_s = np.arange(0.0, 10.0 + 1e-9, 1e-3)
+    quarter = build_model("quarter", cache.parameters)
+    profiles = {}
+    for letter in ("A", "C", "E"):
+        road = generate_road(RoadSpectrum.from_class(letter), 80.0, 0.05, rng=cache.seed)
+        profiles[letter] = wheel_inputs(quarter, road, speed, time_s).displacement_m[:, 0]
+    columns = {"time_s": time_s, **{f"class_{k}_elevation_m": v for k, v in profiles.items()}}
+    return _Drawn(plots.plot_fig14(time_s, profiles, speed), columns,
+                  "Fig. 14: ISO 8608 road profiles of classes A, C and E (same seed, so the classes "
+                  "differ only by scale) under a wheel at 20 km/h.",
+                  {k: {"rms_m": float(np.sqrt(np.mean(v ** 2)))} for k, v in profiles.items()})
+
+
+@_figure(15, "speed traces of NEDC, HWFET, FTP-75")
+def _fig15(cache: StudyCache) -> _Drawn:
+    cycles = [load_cycle(name) for name in ("NEDC", "HWFET", "FTP-75")]
+    columns = {"cycle": [], "time_s": [], "speed_m_per_s": []}
+    for c in cycles:
+        columns["cycle"] += [c.name] * c.time_s.size
+        columns["time_s"] += list(c.time_s)
+        columns["speed_m_per_s"] += list(c.speed_m_per_s)
+    data = {c.name: {"duration_s": c.duration_s, "distance_m": c.distance_m,
+                     "mean_speed_m_per_s": c.mean_speed_m_per_s,
+                     "max_speed_m_per_s": c.max_speed_m_per_s} for c in cycles}
+    return _Drawn(plots.plot_fig15(cycles), columns,
+                  "Fig. 15: speed traces of the NEDC, HWFET and FTP-75 driving cycles.", data)
+
+
+_FIG17_KEYS = ("road_class", "cycle", "model", "vehicle_scale", "mean_total_power_w", "ci_low_w",
+               "ci_high_w", "scaled_mean_total_power_w", "scaled_ci_low_w", "scaled_ci_high_w",
+               "mean_moving_power_w", "ci_moving_low_w", "ci_moving_high_w",
+               "expected_total_power_w", "expected_moving_power_w", "realizations")
+
+
+def _fig17_row(key, case) -> dict:
+    letter, cycle, model = key
+    s = case.vehicle_scale
+    return dict(road_class=letter, cycle=cycle, model=model, vehicle_scale=s,
+                mean_total_power_w=case.mean_total_power_w, ci_low_w=case.ci_low_w,
+                ci_high_w=case.ci_high_w, scaled_mean_total_power_w=s * case.mean_total_power_w,
+                scaled_ci_low_w=s * case.ci_low_w, scaled_ci_high_w=s * case.ci_high_w,
+                mean_moving_power_w=case.mean_moving_power_w,
+                ci_moving_low_w=case.ci_moving_low_w, ci_moving_high_w=case.ci_moving_high_w,
+                expected_total_power_w=case.expected_total_power_w,
+                expected_moving_power_w=case.expected_moving_power_w,
+                realizations=case.realizations_w.size)
+
+
+@_figure(17, "cycle-averaged power with 99 % confidence: classes A, C, E x NEDC, HWFET, FTP-75")
+def _fig17(cache: StudyCache) -> _Drawn:
+    study = cache.cycles()
+    rows = [_fig17_row(key, case) for key, case in study.cases.items()]
+    columns = {k: [row[k] for row in rows] for k in _FIG17_KEYS}
+    return _Drawn(plots.plot_fig17(study), columns,
+                  f"Fig. 17: total averaged harvested power over each cycle (stops included), mean of "
+                  f"{study.realizations} road realizations with its {100 * study.confidence:g} % "
+                  f"confidence interval; quarter x 4 and half x 2 scaled to the vehicle.",
+                  {"realizations": study.realizations, "seed": study.seed,
+                   "confidence": study.confidence})

@@ -1,4 +1,9 @@
-"""Figures with matplotlib (Agg backend): labelled axes with units, legends naming models."""
+"""Figures with matplotlib (Agg backend): labelled axes with units, legends naming models.
+
+The model names and how many of each make a vehicle come from
+:mod:`regensus.model.assembly` (``MODEL_NAMES``, ``VEHICLE_SCALE``); only their looks are
+chosen here.
+"""
 
 from __future__ import annotations
 
@@ -9,23 +14,58 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model  # noqa: E402
+
 __all__ = [
     "MODEL_LABELS",
     "MODEL_STYLES",
+    "VEHICLE_SCALE_LABEL",
+    "vehicle_label",
     "plot_transmissibility",
     "plot_fig7",
     "plot_fig8",
+    "plot_fig9",
+    "plot_fig10",
+    "plot_cog_positions",
     "plot_fig12",
     "plot_fig13",
+    "plot_fig14",
+    "plot_fig15",
+    "plot_fig17",
+    "plot_modal_frequencies",
+    "plot_calibration",
+    "plot_model_powers",
+    "plot_realizations",
     "close",
 ]
 
-MODEL_LABELS = {"quarter": "quarter (2 DOF)", "half": "half (4 DOF)", "full": "full (7 DOF)"}
-MODEL_STYLES = {
-    "quarter": dict(color="tab:orange", linestyle="--"),
-    "half": dict(color="tab:green", linestyle="-."),
-    "full": dict(color="tab:blue", linestyle="-"),
-}
+#: Legend name of each model with its mechanical freedoms, e.g. ``quarter (2 DOF)``.
+MODEL_LABELS = {name: f"{name} ({build_model(name).n_dofs} DOF)" for name in MODEL_NAMES}
+#: Line style of each model (smallest first, as MODEL_NAMES).
+MODEL_STYLES = dict(zip(MODEL_NAMES, (
+    dict(color="tab:orange", linestyle="--"),
+    dict(color="tab:green", linestyle="-."),
+    dict(color="tab:blue", linestyle="-"),
+)))
+#: Prefix of a model scaled to a whole vehicle: ``4 x `` (quarter), ``2 x `` (half), none (full).
+VEHICLE_SCALE_LABEL = {name: f"{scale} x " if scale != 1 else "" for name, scale in VEHICLE_SCALE.items()}
+
+
+def vehicle_label(name: str, scale: int | None = None) -> str:
+    """Legend name of a model scaled to a vehicle, e.g. ``4 x quarter (2 DOF)``.
+
+    Parameters
+    ----------
+    name : str
+        One of ``MODEL_NAMES``.
+    scale : int, optional
+        How many of the model make the vehicle; default ``VEHICLE_SCALE[name]``. No prefix
+        when it is 1.
+    """
+    scale = VEHICLE_SCALE[name] if scale is None else scale
+    return MODEL_LABELS[name] if scale == 1 else f"{scale} x {MODEL_LABELS[name]}"
+
+
 RSA_LABELS = {"Q": "quarter RSA", "F": "front RSA", "R": "rear RSA", "FL": "front left RSA",
               "FR": "front right RSA", "RL": "rear left RSA", "RR": "rear right RSA"}
 COG_LABELS = {"centre": "COG at centre", "a": "COG a (right)", "b": "COG b (front)",
@@ -64,14 +104,15 @@ def plot_transmissibility(result, title=None):
 def plot_fig7(comparison):
     """Fig. 7: total power transmissibility, (a) full vs quarter, (b) full vs half."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
-    for ax, other, tag in zip(axes, ("quarter", "half"), ("a", "b")):
-        for name in ("full", other):
+    full = MODEL_NAMES[-1]
+    for ax, other, tag in zip(axes, MODEL_NAMES[:-1], ("a", "b")):  # each smaller model vs the full
+        for name in (full, other):
             if name not in comparison.results:
                 continue
             r = comparison.results[name]
             ax.plot(r.frequency_hz, r.total_w_per_m2, label=f"{MODEL_LABELS[name]}, "
                     f"wheel {r.excitation} excited", **MODEL_STYLES[name])
-        _finish(ax, f"({tag}) full and {other} models: total of all RSAs")
+        _finish(ax, f"({tag}) {full} and {other} models: total of all RSAs")
     axes[1].set_ylabel("")
     fig.tight_layout()
     return fig
@@ -94,7 +135,8 @@ def _per_rsa_grid(curves_by_label, frequency_hz, suptitle):
 
 def plot_fig8(full_result):
     """Fig. 8: each RSA of the full model, front right wheel excited."""
-    curves = {"full (7 DOF)": (full_result.per_rsa_w_per_m2, dict(color="tab:blue"))}
+    curves = {MODEL_LABELS[full_result.model_name]: (full_result.per_rsa_w_per_m2,
+                                                     dict(color=MODEL_STYLES[full_result.model_name]["color"]))}
     return _per_rsa_grid(curves, full_result.frequency_hz,
                          "Full model, front right wheel excited: power of each RSA")
 
@@ -172,25 +214,59 @@ def plot_fig9(amplitude_m, wavelength_m, length_m=5.0):
     return fig
 
 
-def plot_fig10(study):
-    """Fig. 10: total averaged harvested power vs speed, scaled to a whole vehicle."""
+#: Fig. 10 markers: curves that coincide stay visible, large open circles under smaller markers.
+_FIG10_MARKERS = dict(zip(MODEL_NAMES, (
+    dict(marker="s", markersize=4),
+    dict(marker="^", markersize=7),
+    dict(marker="o", markersize=11, markerfacecolor="none", markeredgewidth=1.6),
+)))
+
+
+def _mark_curve_peak(ax, curve) -> None:
+    """A dotted vertical line at the speed of the largest model's maximum on the dense curve."""
+    name = [n for n in MODEL_NAMES if n in curve.results][-1]
+    r = curve.results[name]
+    k = int(np.argmax(r.total_power_w))
+    speed, power = curve.speeds_m_per_s[k], r.vehicle_scale * r.total_power_w[k]
+    ax.axvline(speed, color="0.4", linestyle=":", linewidth=1.0,
+               label=f"maximum of the {name} model: {speed:.2f} m/s, {power:.4g} W")
+
+
+def plot_fig10(study, curve=None):
+    """Fig. 10: total averaged harvested power vs speed, scaled to a whole vehicle.
+
+    Parameters
+    ----------
+    study : SineStudy
+        Powers at a few speeds (the paper's), drawn as markers; joined by lines when there
+        is no `curve`.
+    curve : SineStudy, optional
+        The exact steady state (frequency domain) on a dense speed grid, drawn as one line
+        per model with its maximum marked.
+    """
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    # Curves that coincide stay visible: large open circles, then smaller markers on top.
-    markers = {"full": dict(marker="o", markersize=11, markerfacecolor="none", markeredgewidth=1.6),
-               "half": dict(marker="^", markersize=7),
-               "quarter": dict(marker="s", markersize=4)}
-    for name in ("full", "half", "quarter"):
+    for name in reversed(MODEL_NAMES):  # the full model first: its open circles underneath
         if name not in study.results:
             continue
         r = study.results[name]
-        scale = r.vehicle_scale
-        label = MODEL_LABELS[name] if scale == 1 else f"{scale} x {MODEL_LABELS[name]}"
-        ax.plot(study.speeds_m_per_s, scale * r.total_power_w, label=label,
-                **markers[name], **MODEL_STYLES[name])
+        label = vehicle_label(name, r.vehicle_scale)
+        if curve is None:
+            ax.plot(study.speeds_m_per_s, r.vehicle_scale * r.total_power_w, label=label,
+                    **_FIG10_MARKERS[name], **MODEL_STYLES[name])
+            continue
+        c = curve.results[name]
+        ax.plot(curve.speeds_m_per_s, c.vehicle_scale * c.total_power_w, linewidth=1.3,
+                label=f"{label}, exact steady state", **MODEL_STYLES[name])
+        ax.plot(study.speeds_m_per_s, r.vehicle_scale * r.total_power_w,
+                label=f"{label}, {study.method} domain", **_FIG10_MARKERS[name],
+                **{**MODEL_STYLES[name], "linestyle": "none"})
+    if curve is not None:
+        _mark_curve_peak(ax, curve)
     ax.set_xlabel("vehicle speed [m/s]")
     ax.set_ylabel("total averaged harvested power [W]")
-    ax.set_title(f"Sine road (A = {study.amplitude_m:g} m, wavelength {study.wavelength_m:g} m), "
-                 f"{study.method}-domain", fontsize=10)
+    road = f"Sine road (A = {study.amplitude_m:g} m, wavelength {study.wavelength_m:g} m)"
+    ax.set_title(f"{road}, {study.method}-domain" if curve is None else
+                 f"{road}: lines exact steady state, markers {study.method} domain", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
@@ -241,10 +317,10 @@ def plot_fig17(study):
     """Fig. 17: total averaged power with confidence bars, scaled to a whole vehicle."""
     classes = study.road_classes
     fig, axes = plt.subplots(1, len(classes), figsize=(4.2 * len(classes), 4.6), squeeze=False)
-    offsets = {"full": -0.22, "quarter": 0.0, "half": 0.22}
-    markers = {"quarter": "s", "half": "^", "full": "o"}
+    offsets = dict(zip(MODEL_NAMES, (0.0, 0.22, -0.22)))
+    markers = dict(zip(MODEL_NAMES, "s^o"))
     for ax, letter in zip(axes[0], classes):
-        for name in ("full", "quarter", "half"):
+        for name in sorted(MODEL_NAMES, key=offsets.get):  # left to right, as the legend reads
             if name not in study.model_names:
                 continue
             xs, ys, lo, hi = [], [], [], []
@@ -255,9 +331,8 @@ def plot_fig17(study):
                 ys.append(s * case.mean_total_power_w)
                 lo.append(s * (case.mean_total_power_w - case.ci_low_w))
                 hi.append(s * (case.ci_high_w - case.mean_total_power_w))
-            scale = VEHICLE_SCALE_LABEL[name]
             ax.errorbar(xs, ys, yerr=[lo, hi], fmt=markers[name], capsize=5, markersize=6,
-                        color=MODEL_STYLES[name]["color"], label=f"{scale}{MODEL_LABELS[name]}")
+                        color=MODEL_STYLES[name]["color"], label=vehicle_label(name))
         ax.set_xticks(range(len(study.cycle_names)))
         ax.set_xticklabels(study.cycle_names)
         ax.set_xlim(-0.6, len(study.cycle_names) - 0.4)
@@ -273,8 +348,6 @@ def plot_fig17(study):
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     return fig
 
-
-VEHICLE_SCALE_LABEL = {"quarter": "4 x ", "half": "2 x ", "full": ""}
 
 
 def plot_modal_frequencies(modes_by_model):
@@ -313,7 +386,7 @@ def plot_model_powers(names, scales, expected_w, mc_mean_w=None, mc_low_w=None, 
     """Per-model power scaled to a vehicle: expected value bars, Monte Carlo mean with CI."""
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     x = np.arange(len(names))
-    labels = [f"{s} x {MODEL_LABELS[n]}" if s != 1 else MODEL_LABELS[n] for n, s in zip(names, scales)]
+    labels = [vehicle_label(n, s) for n, s in zip(names, scales)]
     scaled = np.asarray(scales, dtype=float)
     ax.bar(x, scaled * np.asarray(expected_w), color=[MODEL_STYLES[n]["color"] for n in names],
            alpha=0.5, label="expected (from the road PSD)")
@@ -345,8 +418,7 @@ def plot_realizations(cases, title=""):
                           [s * (case.ci_high_w - case.mean_total_power_w)]],
                     fmt="s", color="black", capsize=5)
     ax.set_xticks(range(len(cases)))
-    ax.set_xticklabels([f"{VEHICLE_SCALE_LABEL[c.model_name]}{MODEL_LABELS[c.model_name]}" for c in cases],
-                       fontsize=8)
+    ax.set_xticklabels([vehicle_label(c.model_name) for c in cases], fontsize=8)
     ax.set_ylabel("cycle-averaged harvested power, scaled to a vehicle [W]")
     ax.set_title(title + " (dots: realizations; square: mean and confidence interval)", fontsize=9)
     ax.grid(True, axis="y", alpha=0.3)

@@ -6,6 +6,7 @@ import base64
 import html
 from pathlib import Path
 
+from regensus.output.claims import FAILS, HOLDS, PARTLY, VERDICT_RULE
 from regensus.output.files import atomic_write_text
 
 __all__ = ["PARAMETER_READINGS", "render_report", "write_report"]
@@ -41,9 +42,10 @@ figure img{max-width:100%;height:auto;border:1px solid #ddd}
 figcaption{font-size:.9em;color:#444;margin-top:.4em;text-align:left}
 .holds{background:#dff3df}.partly{background:#fff3cd}.fails{background:#f8d7da}
 code{background:#f4f4f4;padding:0 .2em}
+ul.parts{margin:0;padding-left:1.1em}ul.parts span{padding:0 .25em;white-space:nowrap}
 """
 
-_VERDICT_CLASS = {"holds": "holds", "partly": "partly", "does not hold": "fails"}
+_VERDICT_CLASS = {HOLDS: "holds", PARTLY: "partly", FAILS: "fails"}
 
 #: Inline, no network: once the page has loaded, records on <body> how many images decoded
 #: (``data-images-loaded``) of how many (``data-images-total``), for tests in a headless browser.
@@ -78,62 +80,110 @@ def _fmt(value) -> str:
     return str(value)
 
 
+def _introduction(claims, run_info) -> str:
+    counts = {v: sum(c.verdict == v for c in claims) for v in (HOLDS, PARTLY, FAILS)}
+    return (
+        "<h1>Regenerative shock absorbers on quarter, half and full vehicle models: "
+        "reproduction report</h1>"
+        f"<p>This page was written by <code>{_e(run_info['command'])}</code>. It reruns every analysis "
+        f"of the paper with the baseline parameters and checks the paper's statements about its "
+        f"(lost) figures against the numbers computed here: {_n(counts[HOLDS], 'claim holds', 'claims hold')}, "
+        f"{_n(counts[PARTLY], 'holds', 'hold')} in part, "
+        f"{_n(counts[FAILS], 'does not hold', 'do not hold')}. Where the model "
+        f"disagrees with the paper the claims table says so and gives the likely reason.</p>"
+        + _table(["run", "value"], [[k, _fmt(v)] for k, v in run_info.items()]))
+
+
+def _parts_list(claim) -> str:
+    """The claim's parts, each with its measured value and verdict; the key part marked."""
+    if not claim.parts:
+        return _e(claim.measured)
+    items = []
+    for part in claim.parts:
+        key = " <i>(carries the conclusion)</i>" if part.carries_conclusion else ""
+        items.append(f"<li class='part'>{_e(part.statement)}{key}: {_e(part.measured)} "
+                     f"<span class='{_VERDICT_CLASS[part.verdict]}'>{_e(part.verdict)}</span></li>")
+    return "<ul class='parts'>" + "".join(items) + "</ul>"
+
+
+def _claims_section(claims) -> str:
+    rows = []
+    for c in claims:
+        css = _VERDICT_CLASS[c.verdict]
+        rows.append(f"<tr><td>{_e(c.claim)}</td><td>{_e(c.quantity)}</td><td>{_parts_list(c)}</td>"
+                    f"<td>{_e(c.rule)}</td><td class='{css}'><b>{_e(c.verdict)}</b></td>"
+                    f"<td>{_e(c.explanation)}</td></tr>")
+    return ("<h2>Claims of the paper, tested</h2>"
+            f"<p id='verdict-rule'>{_e(VERDICT_RULE)} Each part's verdict is computed from this "
+            f"run's numbers by the threshold in its statement.</p>"
+            "<table id='claims'><thead><tr><th>claim (paper)</th><th>quantity</th>"
+            "<th>measured here, part by part</th><th>rule</th><th>verdict</th>"
+            "<th>why it differs / note</th></tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
+
+
+def _figures_section(figures) -> str:
+    return "<h2>Figures</h2>" + "".join(
+        f"<figure id='fig{fig.number}'>{_image(fig.png)}<figcaption>{_e(fig.caption)} "
+        f"Data: <code>{_e(fig.csv.name)}</code>.</figcaption></figure>" for fig in figures)
+
+
+def _parameters_section(parameters) -> str:
+    p = parameters.to_dict()
+    parts = ["<h2>Parameters used</h2>",
+             "<h3>Readings that differ from the paper's printed values</h3>",
+             _table(["parameter", "paper", "used here", "why"], PARAMETER_READINGS)]
+    for section in ("vehicle", "harvester", "derived"):
+        parts.append(f"<h3>{_e(section)}</h3>")
+        parts.append(_table(["name", "value"], [[k, _fmt(v)] for k, v in p[section].items()]))
+    parts.append("<p>Powers are each model's own total; figures and comparisons with the full "
+                 "vehicle multiply the quarter model by 4 and the half model by 2, as the paper does.</p>")
+    return "".join(parts)
+
+
 def render_report(parameters, figures, claims, run_info) -> str:
     """The report as an HTML string.
 
     Parameters
     ----------
     parameters : ParameterSet
+        The parameters of the run (shown in full, with derived values).
     figures : list of FigureOutput
+        The figures, embedded as PNG in this order.
     claims : list of Claim
+        The tested claims (one table row each, with its parts).
     run_info : dict
-        Command, seed, realizations, versions, run time.
+        Command, seed, realizations, versions, run time; ``command`` is required.
+
+    Returns
+    -------
+    str
+        One self-contained HTML page (no network access needed).
     """
-    p = parameters.to_dict()
-    parts = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-             f"<title>regensus: reproduction report</title><style>{_CSS}</style></head><body>"]
-    parts.append("<h1>Regenerative shock absorbers on quarter, half and full vehicle models: "
-                 "reproduction report</h1>")
-    counts = {v: sum(c.verdict == v for c in claims) for v in ("holds", "partly", "does not hold")}
-    parts.append(
-        f"<p>This page was written by <code>{_e(run_info['command'])}</code>. It reruns every analysis "
-        f"of the paper with the baseline parameters and checks the paper's statements about its "
-        f"(lost) figures against the numbers computed here: {_n(counts['holds'], 'claim holds', 'claims hold')}, "
-        f"{_n(counts['partly'], 'holds', 'hold')} in part, "
-        f"{_n(counts['does not hold'], 'does not hold', 'do not hold')}. Where the model "
-        f"disagrees with the paper the claims table says so and gives the likely reason.</p>")
-    parts.append(_table(["run", "value"], [[k, _fmt(v)] for k, v in run_info.items()]))
-
-    parts.append("<h2>Claims of the paper, tested</h2>")
-    parts.append("<p>Each verdict is computed from this run's numbers by the rule given in its row.</p>")
-    rows = []
-    for c in claims:
-        css = _VERDICT_CLASS[c.verdict]
-        rows.append(f"<tr><td>{_e(c.claim)}</td><td>{_e(c.quantity)}</td><td>{_e(c.measured)}</td>"
-                    f"<td>{_e(c.rule)}</td><td class='{css}'><b>{_e(c.verdict)}</b></td>"
-                    f"<td>{_e(c.explanation)}</td></tr>")
-    parts.append("<table id='claims'><thead><tr><th>claim (paper)</th><th>quantity</th>"
-                 "<th>measured here</th><th>rule</th><th>verdict</th><th>why it differs / note</th>"
-                 "</tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
-
-    parts.append("<h2>Figures</h2>")
-    for fig in figures:
-        parts.append(f"<figure id='fig{fig.number}'>{_image(fig.png)}<figcaption>{_e(fig.caption)} "
-                     f"Data: <code>{_e(fig.csv.name)}</code>.</figcaption></figure>")
-
-    parts.append("<h2>Parameters used</h2>")
-    parts.append("<h3>Readings that differ from the paper's printed values</h3>")
-    parts.append(_table(["parameter", "paper", "used here", "why"], PARAMETER_READINGS))
-    for section in ("vehicle", "harvester", "derived"):
-        parts.append(f"<h3>{_e(section)}</h3>")
-        parts.append(_table(["name", "value"], [[k, _fmt(v)] for k, v in p[section].items()]))
-    parts.append("<p>Powers are each model's own total; figures and comparisons with the full "
-                 "vehicle multiply the quarter model by 4 and the half model by 2, as the paper does.</p>")
-    parts.append(_IMAGE_CHECK_SCRIPT)
-    parts.append("</body></html>\n")
-    return "".join(parts)
+    return "".join([
+        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+        f"<title>regensus: reproduction report</title><style>{_CSS}</style></head><body>",
+        _introduction(claims, run_info),
+        _claims_section(claims),
+        _figures_section(figures),
+        _parameters_section(parameters),
+        _IMAGE_CHECK_SCRIPT,
+        "</body></html>\n",
+    ])
 
 
 def write_report(path, parameters, figures, claims, run_info) -> Path:
-    """Render and write the report atomically."""
+    """Render and write the report atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        Where to write ``report.html``.
+    parameters, figures, claims, run_info
+        As for :func:`render_report`.
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
     return atomic_write_text(path, render_report(parameters, figures, claims, run_info))
