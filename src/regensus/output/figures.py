@@ -69,7 +69,15 @@ class StudyCache:
     _store: dict = field(default_factory=dict)
 
     def get(self, key, build):
-        """The result stored under `key`, built by calling `build()` the first time."""
+        """The result stored under `key`, built by calling `build()` the first time.
+
+        Parameters
+        ----------
+        key : str
+            Name of the study.
+        build : callable
+            Runs the study; called with no arguments, once.
+        """
         if key not in self._store:
             self._store[key] = build()
         return self._store[key]
@@ -231,7 +239,7 @@ def _fig8(cache: StudyCache) -> _Drawn:
 
 @_figure(9, "the sine road profile")
 def _fig9(cache: StudyCache) -> _Drawn:
-    from regensus.excitation.roads import SineRoad
+    from regensus.excitation.sine_road import SineRoad
 
     road = SineRoad(cache.sine_amplitude_m, cache.sine_wavelength_m)
     s = np.linspace(0.0, 5.0, 501)
@@ -319,7 +327,8 @@ def _fig13(cache: StudyCache) -> _Drawn:
 
 @_figure(14, "ISO 8608 road classes A, C, E as time histories at 20 km/h")
 def _fig14(cache: StudyCache) -> _Drawn:
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
     from regensus.excitation.wheel_inputs import wheel_inputs
     from regensus.model.assembly import build_model
 

@@ -36,6 +36,15 @@ __all__ = [
 def check_output_dir(path: str | Path) -> Path:
     """Check, without creating anything, that `path` is or can become a writable directory.
 
+    Parameters
+    ----------
+    path : str or Path
+        The output directory (``--out``).
+
+    Returns
+    -------
+    Path
+
     Raises
     ------
     InputError
@@ -61,6 +70,15 @@ def check_output_dir(path: str | Path) -> Path:
 def prepare_output_dir(path: str | Path) -> Path:
     """Create `path` if needed and check that files can be written there.
 
+    Parameters
+    ----------
+    path : str or Path
+        The output directory (``--out``); parents are created too.
+
+    Returns
+    -------
+    Path
+
     Raises
     ------
     InputError
@@ -82,7 +100,23 @@ def prepare_output_dir(path: str | Path) -> Path:
 def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment: str | None = None) -> Path:
     """Write equal-length columns as CSV (header row of column names), atomically.
 
-    A `header_comment` is written first as ``# ...`` lines (units, provenance).
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    columns : mapping of str to sequence
+        Column name to values, all of one length; floats are written exactly (``repr``).
+    header_comment : str, optional
+        Written first as ``# ...`` lines (units, provenance).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    InputError
+        If the columns differ in length.
     """
     names = list(columns)
     arrays = [list(np.asarray(columns[name]).ravel()) for name in names]
@@ -107,7 +141,17 @@ def _cell(value) -> str:
 
 
 def read_csv(path: str | Path) -> dict[str, list[str]]:
-    """Read a CSV written by :func:`write_csv` (``#`` lines skipped) into columns of strings."""
+    """Read a CSV written by :func:`write_csv` (``#`` lines skipped) into columns of strings.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+
+    Returns
+    -------
+    dict of str to list of str
+    """
     with open(path, newline="", encoding="utf-8") as handle:
         rows = [row for row in csv.reader(line for line in handle if not line.startswith("#"))]
     header, body = rows[0], rows[1:]
@@ -115,7 +159,13 @@ def read_csv(path: str | Path) -> dict[str, list[str]]:
 
 
 def to_jsonable(value):
-    """Convert numpy arrays/scalars (recursively) to JSON types; NaN/inf become None."""
+    """Convert numpy arrays/scalars (recursively) to JSON types; NaN/inf become None.
+
+    Parameters
+    ----------
+    value : object
+        Mappings, lists, tuples, numpy arrays and scalars, nested; other values pass through.
+    """
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
@@ -133,12 +183,38 @@ def to_jsonable(value):
 
 
 def write_json(path: str | Path, data) -> Path:
-    """Write `data` as indented JSON, atomically."""
+    """Write `data` as indented JSON, atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The JSON file.
+    data : object
+        Anything :func:`to_jsonable` converts.
+
+    Returns
+    -------
+    Path
+    """
     return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
 
 
 def save_figure(figure, path: str | Path, **kwargs) -> Path:
-    """Save a matplotlib figure atomically; the format follows the file suffix."""
+    """Save a matplotlib figure atomically; the format follows the file suffix.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure.
+    path : str or Path
+        Target file; ``.png``, ``.svg``, ... choose the format.
+    **kwargs
+        Passed to ``savefig`` (defaults ``dpi=120``, ``bbox_inches="tight"``).
+
+    Returns
+    -------
+    Path
+    """
     target = Path(path)
     buffer = io.BytesIO()
     kwargs.setdefault("dpi", 120)

@@ -74,7 +74,13 @@ POWER_LABEL = "mean harvested power / Y$^2$ [W/m$^2$]"
 
 
 def close(figure) -> None:
-    """Release a figure's memory."""
+    """Release a figure's memory.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        A figure made by one of this module's functions.
+    """
     plt.close(figure)
 
 
@@ -88,7 +94,15 @@ def _finish(ax, title=None):
 
 
 def plot_transmissibility(result, title=None):
-    """One model: each RSA and the total against frequency."""
+    """One model: each RSA and the total against frequency.
+
+    Parameters
+    ----------
+    result : PowerTransmissibility
+        One model's power transmissibility [W/m^2] per RSA and in total.
+    title : str, optional
+        Axes title; default names the model and the excited wheel.
+    """
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for name, values in result.per_rsa_w_per_m2.items():
         ax.plot(result.frequency_hz, values, label=RSA_LABELS.get(name, name), linewidth=1.2)
@@ -102,7 +116,13 @@ def plot_transmissibility(result, title=None):
 
 
 def plot_fig7(comparison):
-    """Fig. 7: total power transmissibility, (a) full vs quarter, (b) full vs half."""
+    """Fig. 7: total power transmissibility, (a) full vs quarter, (b) full vs half.
+
+    Parameters
+    ----------
+    comparison : ModelComparison
+        The models' power transmissibility on one frequency grid; absent models are skipped.
+    """
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
     full = MODEL_NAMES[-1]
     for ax, other, tag in zip(axes, MODEL_NAMES[:-1], ("a", "b")):  # each smaller model vs the full
@@ -134,7 +154,13 @@ def _per_rsa_grid(curves_by_label, frequency_hz, suptitle):
 
 
 def plot_fig8(full_result):
-    """Fig. 8: each RSA of the full model, front right wheel excited."""
+    """Fig. 8: each RSA of the full model, front right wheel excited.
+
+    Parameters
+    ----------
+    full_result : PowerTransmissibility
+        The full model's power transmissibility with RSAs FL, FR, RL, RR.
+    """
     curves = {MODEL_LABELS[full_result.model_name]: (full_result.per_rsa_w_per_m2,
                                                      dict(color=MODEL_STYLES[full_result.model_name]["color"]))}
     return _per_rsa_grid(curves, full_result.frequency_hz,
@@ -146,7 +172,13 @@ _COG_STYLES = {"centre": dict(color="black", linestyle=":"), "a": dict(color="ta
 
 
 def plot_fig12(cog_comparison):
-    """Fig. 12: each RSA of the full model for each COG position (FR excited)."""
+    """Fig. 12: each RSA of the full model for each COG position (FR excited).
+
+    Parameters
+    ----------
+    cog_comparison : CogComparison
+        The full model's power transmissibility for the COG positions centre, a, b, c.
+    """
     curves = {COG_LABELS[p]: (r.per_rsa_w_per_m2, _COG_STYLES[p])
               for p, r in cog_comparison.results.items()}
     return _per_rsa_grid(curves, cog_comparison.frequency_hz,
@@ -154,7 +186,13 @@ def plot_fig12(cog_comparison):
 
 
 def plot_fig13(cog_comparison):
-    """Fig. 13: total of the full model for each COG position (FR excited)."""
+    """Fig. 13: total of the full model for each COG position (FR excited).
+
+    Parameters
+    ----------
+    cog_comparison : CogComparison
+        The full model's power transmissibility for the COG positions centre, a, b, c.
+    """
     fig, (ax, zoom) = plt.subplots(1, 2, figsize=(11, 4.5))
     for p, r in cog_comparison.results.items():
         ax.plot(r.frequency_hz, r.total_w_per_m2, label=COG_LABELS[p], **_COG_STYLES[p])
@@ -168,7 +206,16 @@ def plot_fig13(cog_comparison):
 
 
 def plot_cog_positions(distances_by_position, wheelbase_m, track_width_m):
-    """Fig. 11: top view of the vehicle with the COG positions."""
+    """Fig. 11: top view of the vehicle with the COG positions.
+
+    Parameters
+    ----------
+    distances_by_position : dict of str to dict
+        Per position (``centre``, ``a``, ``b``, ``c``): ``cog_to_front_axle_m`` and
+        ``cog_to_left_track_m`` [m].
+    wheelbase_m, track_width_m : float
+        The vehicle's wheelbase and track width [m].
+    """
     fig, ax = plt.subplots(figsize=(5.5, 6))
     half_track = track_width_m / 2
     # Geometric centre at the origin; x forward (up the page), y to the left.
@@ -201,7 +248,15 @@ def plot_cog_positions(distances_by_position, wheelbase_m, track_width_m):
 
 
 def plot_fig9(amplitude_m, wavelength_m, length_m=5.0):
-    """Fig. 9: the sine road profile."""
+    """Fig. 9: the sine road profile.
+
+    Parameters
+    ----------
+    amplitude_m, wavelength_m : float
+        The sine road's amplitude and wavelength [m].
+    length_m : float, default 5.0
+        Length of road drawn [m].
+    """
     fig, ax = plt.subplots(figsize=(7, 3.2))
     s = np.linspace(0.0, length_m, 1001)
     ax.plot(s, amplitude_m * np.sin(2 * np.pi * s / wavelength_m), color="tab:brown")
@@ -278,7 +333,17 @@ CLASS_COLORS = {"A": "tab:green", "B": "tab:olive", "C": "tab:orange", "D": "tab
 
 
 def plot_fig14(time_s, profiles_by_class, speed_m_per_s):
-    """Fig. 14: road profiles of several classes as time histories at one speed."""
+    """Fig. 14: road profiles of several classes as time histories at one speed.
+
+    Parameters
+    ----------
+    time_s : ndarray
+        Sample times [s].
+    profiles_by_class : dict of str to ndarray
+        Road elevation under the wheel [m] per ISO 8608 class letter, one panel each.
+    speed_m_per_s : float
+        The speed the profiles were sampled at [m/s] (shown in the title).
+    """
     fig, axes = plt.subplots(len(profiles_by_class), 1, figsize=(8, 2.2 * len(profiles_by_class) + 0.6),
                              sharex=True)
     axes = np.atleast_1d(axes)
@@ -296,7 +361,13 @@ def plot_fig14(time_s, profiles_by_class, speed_m_per_s):
 
 
 def plot_fig15(cycles):
-    """Fig. 15: speed traces of the driving cycles."""
+    """Fig. 15: speed traces of the driving cycles.
+
+    Parameters
+    ----------
+    cycles : sequence of DrivingCycle
+        One panel each, in order.
+    """
     fig, axes = plt.subplots(len(cycles), 1, figsize=(8, 2.3 * len(cycles) + 0.4))
     axes = np.atleast_1d(axes)
     for ax, (tag, cycle) in zip(axes, zip("abcdefgh", cycles)):
@@ -314,7 +385,13 @@ def plot_fig15(cycles):
 
 
 def plot_fig17(study):
-    """Fig. 17: total averaged power with confidence bars, scaled to a whole vehicle."""
+    """Fig. 17: total averaged power with confidence bars, scaled to a whole vehicle.
+
+    Parameters
+    ----------
+    study : CycleStudy
+        Cases keyed by (road class, cycle, model); one panel per road class.
+    """
     classes = study.road_classes
     fig, axes = plt.subplots(1, len(classes), figsize=(4.2 * len(classes), 4.6), squeeze=False)
     offsets = dict(zip(MODEL_NAMES, (0.0, 0.22, -0.22)))
@@ -351,7 +428,14 @@ def plot_fig17(study):
 
 
 def plot_modal_frequencies(modes_by_model):
-    """Natural frequencies and damping ratios of each model's oscillatory modes."""
+    """Natural frequencies and damping ratios of each model's oscillatory modes.
+
+    Parameters
+    ----------
+    modes_by_model : dict of str to dict
+        Per model name: ``natural_frequency_hz`` and ``damping_ratio`` of each oscillatory
+        mode (marker area grows with the damping ratio).
+    """
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for k, (name, modes) in enumerate(modes_by_model.items()):
         f = modes["natural_frequency_hz"]
@@ -368,7 +452,17 @@ def plot_modal_frequencies(modes_by_model):
 
 
 def plot_calibration(before, after, parameter, initial, value):
-    """Total power transmissibility before and after a calibration."""
+    """Total power transmissibility before and after a calibration.
+
+    Parameters
+    ----------
+    before, after : PowerTransmissibility
+        The model with the initial and with the calibrated parameter value.
+    parameter : str
+        The calibrated parameter's dotted name.
+    initial, value : float
+        Its initial and calibrated values (in the parameter's unit).
+    """
     fig, ax = plt.subplots(figsize=(7, 4.5))
     ax.plot(before.frequency_hz, before.total_w_per_m2, color="0.5", linestyle="--",
             label=f"{parameter} = {initial:.4g} (before)")
@@ -383,7 +477,21 @@ def plot_calibration(before, after, parameter, initial, value):
 
 def plot_model_powers(names, scales, expected_w, mc_mean_w=None, mc_low_w=None, mc_high_w=None,
                       title=""):
-    """Per-model power scaled to a vehicle: expected value bars, Monte Carlo mean with CI."""
+    """Per-model power scaled to a vehicle: expected value bars, Monte Carlo mean with CI.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Model names, one bar each.
+    scales : sequence of int
+        How many of each model make the vehicle (multiplies every power).
+    expected_w : sequence of float
+        Each model's own expected total power [W].
+    mc_mean_w, mc_low_w, mc_high_w : sequence of float, optional
+        Monte Carlo mean and confidence bounds [W] (model's own); none drawn if omitted.
+    title : str, default ""
+        Axes title.
+    """
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     x = np.arange(len(names))
     labels = [vehicle_label(n, s) for n, s in zip(names, scales)]
@@ -406,7 +514,15 @@ def plot_model_powers(names, scales, expected_w, mc_mean_w=None, mc_low_w=None, 
 
 
 def plot_realizations(cases, title=""):
-    """Per-realization cycle-averaged power of each model, scaled to a vehicle."""
+    """Per-realization cycle-averaged power of each model, scaled to a vehicle.
+
+    Parameters
+    ----------
+    cases : sequence of CycleCase
+        One column each: its realizations as dots, the mean and confidence interval.
+    title : str, default ""
+        Axes title (a note on the markers is appended).
+    """
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for k, case in enumerate(cases):
         s = case.vehicle_scale
