@@ -10,12 +10,13 @@ streams by; :class:`IntervalIntegrals` holds the result of one interval.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
 from regensus.errors import InputError
 from regensus.solvers.lti.discretize import DiscreteFOH
@@ -127,17 +128,43 @@ def output_quadratic_form(C: Any, D: Any, weight: Any = None) -> np.ndarray:
 
 
 class MomentAccumulator:
-    """Per-segment ``sum w w^T`` (segments cut at every interval bound) and samples."""
+    """``sum_k w_k w_k^T`` per segment between interval bounds, summed while a run streams by.
 
-    def __init__(self, n: int, m: int, bounds: list[int], capture: list[int]) -> None:
+    The run is cut at every bound of the requested intervals, so the moment sum of any of
+    them is a sum of whole segments. The state, input and both slopes at every bound are
+    recorded too (:meth:`record`), for the stored energy at an interval's ends.
+
+    Parameters
+    ----------
+    n_states, n_inputs : int
+        ``n`` and ``m``; ``w = [xi; u; d]`` has ``n + 2m`` entries.
+    intervals : sequence of (int, int or None)
+        ``(start, stop)`` sample indices of each interval wanted, ``stop=None`` for the
+        last sample of the run.
+    """
+
+    def __init__(self, n_states: int, n_inputs: int,
+                 intervals: Sequence[tuple[int, int | None]]) -> None:
+        self.intervals = list(intervals)
+        bounds = ([a for a, _ in self.intervals]
+                  + [b for _, b in self.intervals if b is not None])
         self.cuts = np.array(sorted(set(bounds) | {0}), dtype=np.int64)
-        size = n + 2 * m
+        size = n_states + 2 * n_inputs
         self.S = np.zeros((self.cuts.size, size, size))
-        self.capture = np.array(sorted(set(capture)), dtype=np.int64)
+        self.capture = np.array(sorted(set(bounds)), dtype=np.int64)
+        # sample index -> [x, u, slope of the step before, slope of the step after]
         self.samples: dict[int, list[Any]] = {}
 
     def add(self, k0: int, omega: np.ndarray) -> None:
-        """Accumulate steps ``k0 .. k0 + L - 1``; ``omega`` is (size, L)."""
+        """Accumulate the steps ``k0 .. k0 + L - 1``.
+
+        Parameters
+        ----------
+        k0 : int
+            Index of the first step.
+        omega : ndarray, shape (n + 2m, L)
+            ``w_k = [xi_k; u_k; d_k]`` of each step, one column per step.
+        """
         L = omega.shape[1]
         first = int(np.searchsorted(self.cuts, k0, side="right")) - 1
         k = k0
@@ -151,13 +178,26 @@ class MomentAccumulator:
             k = end
             seg += 1
 
-    def record(self, j: int, L: int, x_of: Callable[[int], np.ndarray], pairs: np.ndarray,
-               du: np.ndarray) -> None:
-        """Capture ``x, u, d_left, d_right`` at requested samples in ``[j, j + L]``.
+    def record(self, j: int, basis: np.ndarray, xi_start: np.ndarray, xi_new: np.ndarray,
+               pairs: np.ndarray, du: np.ndarray) -> None:
+        """Capture ``x, u, d_left, d_right`` at the bounds among samples ``j .. j + L``.
 
-        ``pairs`` rows are ``[u_k, u_{k+1}]`` and ``du`` rows ``d_k`` for steps
-        ``k = j .. j + L - 1``; ``x_of(o)`` is the state at sample ``j + o``.
+        Parameters
+        ----------
+        j : int
+            Index of the chunk's first step (and of its start sample).
+        basis : ndarray, shape (n, n)
+            ``x = basis @ xi``.
+        xi_start : ndarray, shape (n,)
+            ``xi`` at sample ``j``.
+        xi_new : ndarray, shape (n, L)
+            ``xi`` at samples ``j + 1 .. j + L``.
+        pairs : ndarray, shape (L, 2m)
+            ``[u_k, u_{k+1}]`` of steps ``k = j .. j + L - 1``.
+        du : ndarray, shape (L, m)
+            Slopes ``d_k`` of those steps.
         """
+        L = pairs.shape[0]
         m = pairs.shape[1] // 2
         lo = int(np.searchsorted(self.capture, j, side="left"))
         hi = int(np.searchsorted(self.capture, j + L, side="right"))
@@ -166,7 +206,8 @@ class MomentAccumulator:
             rec = self.samples.get(c)
             if rec is None:
                 u_c = pairs[c - j, :m] if c - j < L else pairs[L - 1, m:]
-                rec = [x_of(c - j), u_c.copy(), None, None]
+                x_c = basis @ (xi_start if c == j else xi_new[:, c - j - 1])
+                rec = [x_c, u_c.copy(), None, None]
                 self.samples[c] = rec
             if c - j - 1 >= 0 and rec[2] is None:
                 rec[2] = du[c - j - 1].copy()
@@ -174,13 +215,58 @@ class MomentAccumulator:
                 rec[3] = du[c - j].copy()
 
     def interval_moment(self, start: int, stop: int | None) -> np.ndarray:
-        """Sum of the segments from ``start`` to ``stop`` (None: to the end)."""
+        """Moment sum (in the propagated coordinates) of samples ``start .. stop``.
+
+        Parameters
+        ----------
+        start : int
+            First sample, one of the interval bounds.
+        stop : int or None
+            Last sample, one of the bounds, or None for the end of the run.
+
+        Returns
+        -------
+        ndarray, shape (n + 2m, n + 2m)
+        """
         i0 = int(np.searchsorted(self.cuts, start))
         i1 = self.cuts.size if stop is None else int(np.searchsorted(self.cuts, stop))
         return self.S[i0:i1].sum(axis=0)
 
-    def interval(self, discrete: DiscreteFOH, a: int, b: int, S: np.ndarray,
-                 forms: Mapping[str, np.ndarray]) -> IntervalIntegrals:
+    def results(self, discrete: DiscreteFOH, basis: np.ndarray, forms: Mapping[str, np.ndarray],
+                last: int, final_sample: tuple[np.ndarray, np.ndarray, np.ndarray]
+                ) -> list[IntervalIntegrals]:
+        """The integrals over each requested interval, in the order given.
+
+        Parameters
+        ----------
+        discrete : DiscreteFOH
+            The discretization of the run.
+        basis : ndarray, shape (n, n)
+            ``x = basis @ xi`` (the moments were summed in ``xi``).
+        forms : mapping of str to ndarray
+            Named symmetric forms on ``w = [x; u; d]`` to integrate.
+        last : int
+            Index of the run's last sample.
+        final_sample : tuple of ndarray
+            ``(x, u, d)`` at the last sample, ``d`` the slope of the last step.
+
+        Returns
+        -------
+        list of IntervalIntegrals
+        """
+        # The last sample is the carried one, never recorded by a chunk; it may be a bound.
+        self.samples.setdefault(last, [*final_sample, None])
+        Taug = scipy.linalg.block_diag(basis, np.eye(2 * discrete.n_inputs))
+        results = []
+        for a, b in self.intervals:
+            stop = last if b is None else b
+            S = Taug @ self.interval_moment(a, b) @ Taug.T
+            S = 0.5 * (S + S.T)
+            results.append(self._integrals(discrete, a, stop, S, forms))
+        return results
+
+    def _integrals(self, discrete: DiscreteFOH, a: int, b: int, S: np.ndarray,
+                   forms: Mapping[str, np.ndarray]) -> IntervalIntegrals:
         """The integrals over samples ``a .. b`` whose moment sum (in ``x``) is ``S``."""
         h = discrete.step_s
         duration = (b - a) * h

@@ -9,24 +9,31 @@ quadratic forms (:mod:`~regensus.solvers.lti.moments`).
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
-from regensus.checks import format_value
 from regensus.errors import InputError
 from regensus.solvers.lti.discretize import DEFAULT_CONDITION_LIMIT, DiscreteFOH
 from regensus.solvers.lti.moments import IntervalIntegrals, MomentAccumulator, form_values
 from regensus.solvers.lti.propagate import Propagator
 from regensus.solvers.lti.stream import DEFAULT_CHUNK_SIZE, input_source, require_one_step
-from regensus.solvers.lti.validate import named_forms, real_matrix, sample_index, symmetric_form
+from regensus.solvers.lti.validate import (
+    chunk_length,
+    initial_state,
+    intervals_inside,
+    named_forms,
+    real_matrix,
+    sample_index,
+    sample_windows,
+    symmetric_form,
+)
 
 __all__ = ["LTIResult", "LTISimulator", "simulate_lti"]
+
 
 @dataclass(frozen=True, eq=False)
 class LTIResult:
@@ -88,12 +95,32 @@ class LTIResult:
         return self.interval.means if self.interval is not None else MappingProxyType({})
 
     def evaluate_initial(self, Q: Any) -> float:
-        """``w^T Q w`` at the first sample."""
+        """``w^T Q w`` at the first sample.
+
+        Parameters
+        ----------
+        Q : array_like, shape (n + 2m, n + 2m)
+            Symmetric weight on ``w = [x; u; d]``.
+
+        Returns
+        -------
+        float
+        """
         Q = symmetric_form("Q", Q, self.initial_vector.size)
         return float(self.initial_vector @ Q @ self.initial_vector)
 
     def evaluate_final(self, Q: Any) -> float:
-        """``w^T Q w`` at the last sample."""
+        """``w^T Q w`` at the last sample.
+
+        Parameters
+        ----------
+        Q : array_like, shape (n + 2m, n + 2m)
+            Symmetric weight on ``w = [x; u; d]``.
+
+        Returns
+        -------
+        float
+        """
         Q = symmetric_form("Q", Q, self.final_vector.size)
         return float(self.final_vector @ Q @ self.final_vector)
 
@@ -122,6 +149,15 @@ class LTISimulator:
         See :meth:`DiscreteFOH.from_continuous`.
     condition_limit : float
         Largest modal-basis condition number accepted by ``"auto"``.
+
+    Attributes
+    ----------
+    discrete : DiscreteFOH
+        The discretization.
+    C, D : ndarray
+        Output and feedthrough matrices (``D`` zeros when given as None).
+    propagator : Propagator
+        Advances the state over a chunk.
     """
 
     def __init__(
@@ -141,9 +177,7 @@ class LTISimulator:
         self.C = real_matrix("C", C, (None, n))
         p = self.C.shape[0]
         self.D = np.zeros((p, m)) if D is None else real_matrix("D", D, (p, m))
-        self._prop = Propagator(self.discrete)
-        self._CT = self.C @ self._prop.T
-        self._has_D = bool(np.any(self.D))
+        self.propagator = Propagator(self.discrete)
 
     @property
     def method(self) -> str:
@@ -201,207 +235,202 @@ class LTISimulator:
         LTIResult
         """
         disc = self.discrete
-        n, m = disc.n_states, disc.n_inputs
-        h = disc.step_s
-        if (isinstance(chunk_size, bool) or not isinstance(chunk_size, numbers.Integral)
-                or chunk_size < 1):
-            raise InputError(f"chunk_size={format_value(chunk_size)} is invalid; "
-                             f"it must be an integer >= 1")
-        chunk_size = int(chunk_size)
-        if x0 is None:
-            x0 = np.zeros(n)
-        else:
-            try:
-                x0 = np.array(x0, dtype=float)
-            except (TypeError, ValueError) as exc:
-                raise InputError(f"x0={format_value(x0)} is not numeric; "
-                                 f"it must be {n} real numbers") from exc
-            if x0.ndim not in (1, 2) or x0.size != n or (x0.ndim == 2 and 1 not in x0.shape):
-                raise InputError(f"x0 has shape {x0.shape}; "
-                                 f"the initial state must have {n} entries")
-            x0 = x0.reshape(n)
-            if not np.all(np.isfinite(x0)):
-                raise InputError(f"x0={format_value(x0.tolist())} is not finite; "
-                                 f"the initial state must be finite")
+        chunk_size = chunk_length(chunk_size)
+        x0 = initial_state(x0, disc.n_states)
         forms = named_forms(quadratic_forms, disc.n_augmented)
-        start0 = sample_index("integrate_from_index", integrate_from_index)
-        win_list: list[tuple[int, int | None]] = []
-        if windows is not None:
-            for item in windows:
-                try:
-                    a, b = item
-                except (TypeError, ValueError) as exc:
-                    raise InputError(f"window {format_value(item)} is not a (start, stop) pair of sample "
-                                     f"indices") from exc
-                a = sample_index("window start", a)
-                b = sample_index("window stop", b, allow_none=True)
-                if b is not None and b <= a:
-                    raise InputError(f"window ({a}, {b}) is empty; stop must be > start")
-                win_list.append((a, b))
-        moments_on = quadratic_forms is not None or windows is not None
-
-        source, total = input_source(u, m, n_samples, chunk_size)
+        start = sample_index("integrate_from_index", integrate_from_index)
+        extra = sample_windows(windows)
+        source, total = input_source(u, disc.n_inputs, n_samples, chunk_size)
         if total is not None:
             require_one_step(total)
-            self._check_bounds(start0, win_list, total)
-
+            intervals_inside(start, extra, total)
         moments = None
-        if moments_on:
-            bounds = [start0] + [a for a, _ in win_list] + [b for _, b in win_list if b is not None]
-            moments = MomentAccumulator(n, m, bounds, bounds)
-
-        prop = self._prop
-        T = prop.T
-        CT = self._CT
-        D = self.D
-        xi = prop.Tinv @ x0 if disc.method == "modal" else x0.copy()
-        outputs: np.ndarray | list | None = None
-        states: np.ndarray | list | None = None
-        if keep_outputs:
-            outputs = np.empty((total, CT.shape[0])) if total is not None else []
-        if keep_states:
-            states = np.empty((total, n)) if total is not None else []
-
-        count = 0  # samples consumed
-        u_last: np.ndarray | None = None
-        d_first = d_last = None
-        u_first = None
-        p = CT.shape[0]
-        CDT = np.hstack([CT, D]).T  # y = [xi; u] @ CDT, one product per chunk
-        capacity = min(chunk_size, total) if total is not None else chunk_size
-        ws = prop.workspace(capacity, m)
-        work = np.empty((n + m, capacity))
-        omega_buf = np.empty((n + 2 * m, capacity)) if moments is not None else None
+        if quadratic_forms is not None or windows is not None:
+            moments = MomentAccumulator(disc.n_states, disc.n_inputs, [(start, None)] + extra)
+        run = _Run(self, x0, total, chunk_size, moments, keep_outputs, keep_states)
         for chunk in source:
-            if u_last is None:
-                # First sample: outputs/state at t_0, then propagate the rest.
-                u_first = chunk[0].copy()
-                y0 = self.C @ x0 + D @ u_first
-                self._store(outputs, states, 0, y0[None, :], x0[None, :], total)
-                u_last = u_first
-                count = 1
-                chunk = chunk[1:]
-                if chunk.shape[0] == 0:
-                    continue
-            L = chunk.shape[0]
-            if total is not None and count + L > total:
-                raise InputError(f"input stream gives more than n_samples={total} samples; "
-                                 f"it must give exactly n_samples")
-            if L > capacity:  # a stream chunk never exceeds chunk_size; guard anyway
-                capacity = L
-                ws = prop.workspace(capacity, m)
-                work = np.empty((n + m, capacity))
-                omega_buf = np.empty((n + 2 * m, capacity)) if moments is not None else None
-            pairs = ws["pairs"][:L]  # [u_k, u_{k+1}] of each step
-            pairs[0, :m] = u_last
-            pairs[1:, :m] = chunk[:-1]
-            pairs[:, m:] = chunk
-            stacked = work[:, :L]
-            xi_new = stacked[:n]  # (n, L): samples count .. count + L - 1
-            prop.advance(xi, pairs, xi_new, ws)
-            if outputs is not None:
-                y = outputs[count:count + L] if total is not None else np.empty((L, p))
-                if self._has_D:
-                    stacked[n:] = chunk.T
-                    np.matmul(stacked.T, CDT, out=y)
-                else:
-                    np.matmul(xi_new.T, CT.T, out=y)
-                if total is None:
-                    outputs.append(y)
-            if states is not None:
-                xs = states[count:count + L] if total is not None else np.empty((L, n))
-                np.matmul(xi_new.T, T.T, out=xs)
-                if total is None:
-                    states.append(xs)
-            du = (pairs[-1, m:] - pairs[-1, :m]) / h
-            if d_first is None:
-                d_first = (pairs[0, m:] - pairs[0, :m]) / h
-            d_last = du
-            if moments is not None:
-                omega = omega_buf[:, :L]  # w_k = [xi_k; u_k; d_k] per step
-                omega[:n, 0] = xi
-                omega[:n, 1:] = xi_new[:, : L - 1]
-                omega[n:n + m] = pairs[:, :m].T
-                np.subtract(pairs[:, m:].T, pairs[:, :m].T, out=omega[n + m:])
-                omega[n + m:] /= h
-                moments.add(count - 1, omega)
+            run.feed(chunk)
+        run.close(start, extra)
+        return run.result(forms)
 
-                def x_of(offset: int, _xi0=xi, _new=xi_new) -> np.ndarray:
-                    return T @ (_xi0 if offset == 0 else _new[:, offset - 1])
 
-                moments.record(count - 1, L, x_of, pairs, omega[n + m:].T)
-            xi = xi_new[:, -1].copy()
-            u_last = chunk[-1].copy()
-            count += L
+class _Series:
+    """A time series filled chunk by chunk: one array when its length is known, else pieces."""
 
-        require_one_step(count)
-        if total is not None and count != total:
-            raise InputError(f"input stream gave {count} samples but n_samples={total}; "
+    def __init__(self, total: int | None, width: int) -> None:
+        self.width = width
+        self.array = np.empty((total, width)) if total is not None else None
+        self.pieces: list[np.ndarray] = []
+
+    def block(self, row: int, length: int) -> np.ndarray:
+        """Rows ``row .. row + length - 1`` to write into."""
+        if self.array is not None:
+            return self.array[row:row + length]
+        piece = np.empty((length, self.width))
+        self.pieces.append(piece)
+        return piece
+
+    def put(self, row: int, data: np.ndarray) -> None:
+        """Store `data` (rows) from `row` on."""
+        if self.array is not None:
+            self.array[row:row + data.shape[0]] = data
+        else:
+            self.pieces.append(data)
+
+    def collect(self) -> np.ndarray:
+        """The whole series, shape (N, width)."""
+        if self.array is not None:
+            return self.array
+        return np.concatenate(self.pieces) if self.pieces else np.empty((0, self.width))
+
+
+class _Run:
+    """One simulation while its input streams by: carried state, series, buffers, moments.
+
+    :meth:`feed` takes the chunks in order; :meth:`close` checks the run's length;
+    :meth:`result` builds the :class:`LTIResult`.
+    """
+
+    def __init__(self, sim: LTISimulator, x0: np.ndarray, total: int | None, chunk_size: int,
+                 moments: MomentAccumulator | None, keep_outputs: bool, keep_states: bool) -> None:
+        disc = sim.discrete
+        self.sim = sim
+        self.disc = disc
+        self.n, self.m, self.h = disc.n_states, disc.n_inputs, disc.step_s
+        self.prop = sim.propagator
+        self.x0 = x0
+        self.xi = self.prop.Tinv @ x0 if disc.method == "modal" else x0.copy()
+        self.total = total
+        self.moments = moments
+        p = sim.C.shape[0]
+        self.outputs = _Series(total, p) if keep_outputs else None
+        self.states = _Series(total, self.n) if keep_states else None
+        self.CT = sim.C @ self.prop.T
+        self.CDT = np.hstack([self.CT, sim.D]).T  # y = [xi; u] @ CDT, one product per chunk
+        self.has_D = bool(np.any(sim.D))
+        self.count = 0  # samples consumed
+        self.u_first: np.ndarray | None = None
+        self.u_last: np.ndarray | None = None
+        self.d_first: np.ndarray | None = None
+        self.d_last: np.ndarray | None = None
+        self._allocate(min(chunk_size, total) if total is not None else chunk_size)
+
+    def _allocate(self, capacity: int) -> None:
+        """Buffers reused by every chunk of up to `capacity` steps."""
+        self.capacity = capacity
+        self.ws = self.prop.workspace(capacity, self.m)
+        self.work = np.empty((self.n + self.m, capacity))
+        self.omega = (np.empty((self.n + 2 * self.m, capacity)) if self.moments is not None
+                      else None)
+
+    def feed(self, chunk: np.ndarray) -> None:
+        """Advance over the steps that end at the samples of `chunk` (L, m)."""
+        if self.u_last is None:
+            chunk = self._first_sample(chunk)
+            if chunk.shape[0] == 0:
+                return
+        L = chunk.shape[0]
+        if self.total is not None and self.count + L > self.total:
+            raise InputError(f"input stream gives more than n_samples={self.total} samples; "
                              f"it must give exactly n_samples")
-        if total is None:
-            self._check_bounds(start0, win_list, count)
-            if outputs is not None:
-                outputs = np.concatenate(outputs) if outputs else np.empty((0, CT.shape[0]))
-            if states is not None:
-                states = np.concatenate(states) if states else np.empty((0, n))
-        final_state = T @ xi
-        last = count - 1
-        initial_vector = np.concatenate([x0, u_first, d_first])
-        final_vector = np.concatenate([final_state, u_last, d_last])
+        if L > self.capacity:  # a stream chunk never exceeds chunk_size; guard anyway
+            self._allocate(L)
+        pairs = self.ws["pairs"][:L]  # [u_k, u_{k+1}] of each step
+        pairs[0, :self.m] = self.u_last
+        pairs[1:, :self.m] = chunk[:-1]
+        pairs[:, self.m:] = chunk
+        stacked = self.work[:, :L]
+        xi_new = stacked[:self.n]  # (n, L): samples count .. count + L - 1
+        self.prop.advance(self.xi, pairs, xi_new, self.ws)
+        self._store(stacked, chunk)
+        self._slopes(pairs)
+        if self.moments is not None:
+            self._accumulate(pairs, xi_new)
+        self.xi = xi_new[:, -1].copy()
+        self.u_last = chunk[-1].copy()
+        self.count += L
 
-        interval = None
-        results: list[IntervalIntegrals] = []
-        if moments is not None:
-            # The last sample is the carried one; record it (it may be a window bound).
-            moments.samples.setdefault(last, [final_state, u_last, d_last, None])
-            Taug = scipy.linalg.block_diag(T, np.eye(2 * m))
-            for a, b in [(start0, None)] + win_list:
-                stop = last if b is None else b
-                S_xi = moments.interval_moment(a, b)
-                S = Taug @ S_xi @ Taug.T
-                S = 0.5 * (S + S.T)
-                results.append(moments.interval(disc, a, stop, S, forms))
-            interval = results.pop(0)
+    def _first_sample(self, chunk: np.ndarray) -> np.ndarray:
+        """Store outputs and state at t_0; return the rest of the chunk."""
+        self.u_first = chunk[0].copy()
+        y0 = self.sim.C @ self.x0 + self.sim.D @ self.u_first
+        if self.outputs is not None:
+            self.outputs.put(0, y0[None, :])
+        if self.states is not None:
+            self.states.put(0, self.x0[None, :])
+        self.u_last = self.u_first
+        self.count = 1
+        return chunk[1:]
 
+    def _store(self, stacked: np.ndarray, chunk: np.ndarray) -> None:
+        """Outputs and states at the chunk's samples, from ``stacked = [xi_new; free rows]``."""
+        L, n = chunk.shape[0], self.n
+        xi_new = stacked[:n]
+        if self.outputs is not None:
+            y = self.outputs.block(self.count, L)
+            if self.has_D:
+                stacked[n:] = chunk.T
+                np.matmul(stacked.T, self.CDT, out=y)
+            else:
+                np.matmul(xi_new.T, self.CT.T, out=y)
+        if self.states is not None:
+            np.matmul(xi_new.T, self.prop.T.T, out=self.states.block(self.count, L))
+
+    def _slopes(self, pairs: np.ndarray) -> None:
+        """Input slopes of the run's first step and of the latest step."""
+        m, h = self.m, self.h
+        du = (pairs[-1, m:] - pairs[-1, :m]) / h
+        if self.d_first is None:
+            self.d_first = (pairs[0, m:] - pairs[0, :m]) / h
+        self.d_last = du
+
+    def _accumulate(self, pairs: np.ndarray, xi_new: np.ndarray) -> None:
+        """Add the chunk's ``w_k = [xi_k; u_k; d_k]`` to the moment sums; record bounds."""
+        n, m, L = self.n, self.m, pairs.shape[0]
+        omega = self.omega[:, :L]
+        omega[:n, 0] = self.xi
+        omega[:n, 1:] = xi_new[:, : L - 1]
+        omega[n:n + m] = pairs[:, :m].T
+        np.subtract(pairs[:, m:].T, pairs[:, :m].T, out=omega[n + m:])
+        omega[n + m:] /= self.h
+        self.moments.add(self.count - 1, omega)
+        self.moments.record(self.count - 1, self.prop.T, self.xi, xi_new, pairs, omega[n + m:].T)
+
+    def close(self, start: int, extra: list[tuple[int, int | None]]) -> None:
+        """Check the run's length once the input is exhausted."""
+        require_one_step(self.count)
+        if self.total is not None and self.count != self.total:
+            raise InputError(f"input stream gave {self.count} samples but n_samples={self.total}; "
+                             f"it must give exactly n_samples")
+        if self.total is None:
+            intervals_inside(start, extra, self.count)
+
+    def result(self, forms: Mapping[str, np.ndarray]) -> LTIResult:
+        """The :class:`LTIResult` of the finished run."""
+        final_state = self.prop.T @ self.xi
+        last = self.count - 1
+        initial_vector = np.concatenate([self.x0, self.u_first, self.d_first])
+        final_vector = np.concatenate([final_state, self.u_last, self.d_last])
+        interval, windows = None, []
+        if self.moments is not None:
+            windows = self.moments.results(self.disc, self.prop.T, forms, last,
+                                           (final_state, self.u_last, self.d_last))
+            interval = windows.pop(0)
         return LTIResult(
-            outputs=outputs,
-            states=states,
+            outputs=self.outputs.collect() if self.outputs is not None else None,
+            states=self.states.collect() if self.states is not None else None,
             final_state=final_state,
-            n_samples=count,
-            step_s=h,
-            duration_s=last * h,
-            method=disc.method,
+            n_samples=self.count,
+            step_s=self.h,
+            duration_s=last * self.h,
+            method=self.disc.method,
             interval=interval,
-            windows=tuple(results),
+            windows=tuple(windows),
             initial_vector=initial_vector,
             final_vector=final_vector,
             initial_values=form_values(initial_vector, forms),
             final_values=form_values(final_vector, forms),
         )
-
-    # -- helpers -----------------------------------------------------------------
-
-    @staticmethod
-    def _store(outputs: Any, states: Any, row: int, y: np.ndarray | None,
-               x: np.ndarray | None, total: int | None) -> None:
-        for target, data in ((outputs, y), (states, x)):
-            if target is None or data is None:
-                continue
-            if total is None:
-                target.append(data)
-            else:
-                target[row:row + data.shape[0]] = data
-
-    @staticmethod
-    def _check_bounds(start0: int, windows: list[tuple[int, int | None]], total: int) -> None:
-        last = total - 1
-        if start0 >= last:
-            raise InputError(f"integrate_from_index={start0} leaves no step; it must be < "
-                             f"N - 1 = {last}")
-        for a, b in windows:
-            if a >= last or (b is not None and b > last):
-                raise InputError(f"window ({a}, {b}) is outside the run; indices must satisfy "
-                                 f"start < stop <= N - 1 = {last}")
 
 
 def simulate_lti(

@@ -24,6 +24,10 @@ __all__ = [
     "symmetric_form",
     "named_forms",
     "sample_index",
+    "sample_windows",
+    "intervals_inside",
+    "chunk_length",
+    "initial_state",
 ]
 
 
@@ -188,3 +192,103 @@ def sample_index(name: str, value: Any, allow_none: bool = False) -> int | None:
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
         raise InputError(f"{name}={format_value(value)} is invalid; it must be a sample index >= 0")
     return int(value)
+
+
+def chunk_length(chunk_size: Any) -> int:
+    """`chunk_size` as an integer >= 1 (samples per processing chunk).
+
+    Parameters
+    ----------
+    chunk_size : int
+        Samples per chunk.
+
+    Returns
+    -------
+    int
+    """
+    if (isinstance(chunk_size, bool) or not isinstance(chunk_size, numbers.Integral)
+            or chunk_size < 1):
+        raise InputError(f"chunk_size={format_value(chunk_size)} is invalid; "
+                         f"it must be an integer >= 1")
+    return int(chunk_size)
+
+
+def initial_state(x0: Any, n: int) -> np.ndarray:
+    """`x0` as a finite float vector of `n` entries; None gives zeros (at rest).
+
+    Parameters
+    ----------
+    x0 : array_like, shape (n,) or (n, 1) or (1, n), or None
+        Initial state.
+    n : int
+        Number of states.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        A new array.
+    """
+    if x0 is None:
+        return np.zeros(n)
+    try:
+        x0 = np.array(x0, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"x0={format_value(x0)} is not numeric; "
+                         f"it must be {n} real numbers") from exc
+    if x0.ndim not in (1, 2) or x0.size != n or (x0.ndim == 2 and 1 not in x0.shape):
+        raise InputError(f"x0 has shape {x0.shape}; "
+                         f"the initial state must have {n} entries")
+    x0 = x0.reshape(n)
+    if not np.all(np.isfinite(x0)):
+        raise InputError(f"x0={format_value(x0.tolist())} is not finite; "
+                         f"the initial state must be finite")
+    return x0
+
+
+def sample_windows(windows: Any) -> list[tuple[int, int | None]]:
+    """`windows` as a list of ``(start, stop)`` sample-index pairs with ``stop > start``.
+
+    Parameters
+    ----------
+    windows : iterable of (int, int or None), or None
+        Intervals of whole steps; ``stop=None`` means the last sample. None gives none.
+
+    Returns
+    -------
+    list of (int, int or None)
+    """
+    checked: list[tuple[int, int | None]] = []
+    for item in () if windows is None else windows:
+        try:
+            a, b = item
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"window {format_value(item)} is not a (start, stop) pair of sample "
+                             f"indices") from exc
+        a = sample_index("window start", a)
+        b = sample_index("window stop", b, allow_none=True)
+        if b is not None and b <= a:
+            raise InputError(f"window ({a}, {b}) is empty; stop must be > start")
+        checked.append((a, b))
+    return checked
+
+
+def intervals_inside(start: int, windows: list[tuple[int, int | None]], n_samples: int) -> None:
+    """Refuse an interval that does not lie inside a run of `n_samples` samples.
+
+    Parameters
+    ----------
+    start : int
+        First sample of the main interval (``integrate_from_index``).
+    windows : list of (int, int or None)
+        The extra windows, from :func:`sample_windows`.
+    n_samples : int
+        Number of samples of the run.
+    """
+    last = n_samples - 1
+    if start >= last:
+        raise InputError(f"integrate_from_index={start} leaves no step; it must be < "
+                         f"N - 1 = {last}")
+    for a, b in windows:
+        if a >= last or (b is not None and b > last):
+            raise InputError(f"window ({a}, {b}) is outside the run; indices must satisfy "
+                             f"start < stop <= N - 1 = {last}")
