@@ -31,7 +31,8 @@ import numpy as np
 from regensus.excitation.cycles import load_cycle
 from regensus.model.assembly import build_model
 from regensus.studies.montecarlo import realization_seeds
-from regensus.excitation.roads import RoadSpectrum, generate_road
+from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.excitation.profiles import generate_road
 from regensus.studies.cycle import PAPER_CLASSES, PAPER_CYCLES, run_cycle_study
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import wheel_inputs

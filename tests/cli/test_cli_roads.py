@@ -13,7 +13,7 @@ import pytest
 import regensus.cli.progress
 from regensus.cli import main
 from regensus.model.assembly import build_model
-from regensus.excitation.roads import RoadSpectrum
+from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.cycle import run_cycle_study
 

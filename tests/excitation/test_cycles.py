@@ -10,12 +10,8 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from regensus.excitation.cycles import (
-    FTP75_REPEAT_DURATION_S,
-    DrivingCycle,
-    builtin_cycle_names,
-    load_cycle,
-)
+from regensus.excitation.cycle_data import FTP75_REPEAT_DURATION_S
+from regensus.excitation.cycles import DrivingCycle, builtin_cycle_names, load_cycle
 from regensus.errors import DataFileError, InputError
 
 KM_PER_MILE = 1.609344

@@ -1,4 +1,5 @@
-"""Tests of regensus.excitation.roads: sine roads, ISO 8608 spectra, generated and gridded profiles."""
+"""Tests of the roads: sine roads (regensus.excitation.sine_road), ISO 8608 spectra
+(regensus.excitation.iso8608), generated and gridded profiles (regensus.excitation.profiles)."""
 
 from __future__ import annotations
 
@@ -12,16 +13,14 @@ import scipy.signal
 import scipy.special
 
 from regensus.errors import InputError, ParameterError
-from regensus.excitation.roads import (
+from regensus.excitation.iso8608 import (
     ROAD_CLASSES,
-    Road,
-    RoadProfile,
     RoadSpectrum,
-    SineRoad,
     class_power_factor,
-    generate_road,
     isotropic_coherency,
 )
+from regensus.excitation.profiles import RoadProfile, generate_road
+from regensus.excitation.sine_road import Road, SineRoad
 
 SPACING_M = 0.05
 FS_PER_M = 1.0 / SPACING_M
@@ -364,7 +363,7 @@ def test_generation_time_18km(class_c: RoadSpectrum) -> None:
         ({"length_m": math.inf}, "length_m"),
         ({"spacing_m": 0.0}, "spacing_m"),
         ({"spacing_m": -0.05}, "spacing_m"),
-        ({"spacing_m": 0.2}, r"spacing_m = 0.2 is too coarse.*0.1767 m"),
+        ({"spacing_m": 0.2}, r"spacing_m = 0.2: must be <= .*0.1767 m"),
         ({"n_tracks": 2}, "track_width_m = None"),
         ({"n_tracks": 2, "track_width_m": -1.0}, "track_width_m"),
         ({"n_tracks": 3}, "n_tracks"),
@@ -498,9 +497,9 @@ def test_profile_construction_errors() -> None:
 
 def test_evaluate_off_road_names_length_and_position(class_c: RoadSpectrum) -> None:
     road = generate_road(class_c, 100.0, rng=0)
-    with pytest.raises(InputError, match=r"position_m = 150\.0 m.*length_m = 100\.0"):
+    with pytest.raises(InputError, match=r"position_m = 150\.0: .*length_m = 100\.0"):
         road.evaluate(np.array([10.0, 150.0]), 0)
-    with pytest.raises(InputError, match=r"position_m = -1\.0 m.*length_m = 100\.0"):
+    with pytest.raises(InputError, match=r"position_m = -1\.0: .*length_m = 100\.0"):
         road.evaluate(np.array([-1.0]), 0)
     with pytest.raises(InputError, match="track = 2"):
         road.evaluate(np.array([1.0]), 2)

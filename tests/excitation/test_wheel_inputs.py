@@ -18,13 +18,13 @@ from scipy.interpolate import CubicHermiteSpline
 from regensus.excitation.cycles import load_cycle
 from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES, build_model
-from regensus.excitation.roads import RoadProfile, RoadSpectrum, SineRoad, generate_road
+from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.excitation.profiles import RoadProfile, generate_road
+from regensus.excitation.sine_road import SineRoad
 from regensus.solvers.timedomain import TimeDomainSimulator
+from regensus.excitation.speed import ConstantSpeed, SpeedTrace, as_speed_profile
 from regensus.excitation.wheel_inputs import (
-    ConstantSpeed,
     DriveSampler,
-    SpeedTrace,
-    as_speed_profile,
     check_time_grid,
     harmonic_wheel_inputs,
     road_bandwidth_cycles_per_m,
@@ -456,7 +456,7 @@ def test_step_too_coarse_for_the_fastest_mechanical_mode(models, speed):
 
 @pytest.mark.parametrize("speed", [-5.0, -1e-9, math.nan, math.inf])
 def test_bad_constant_speed(models, speed):
-    with pytest.raises(InputError, match="speed = .* m/s: must be finite and >= 0"):
+    with pytest.raises(InputError, match="speed_m_per_s = .*: must be a finite number >= 0"):
         wheel_inputs(models["half"], SINE, speed, grid(0.1, 1e-3))
     with pytest.raises(InputError, match="speed"):
         ConstantSpeed(speed)
@@ -475,21 +475,21 @@ def test_bad_speed_objects(models):
 
 def test_speed_trace_shorter_than_the_requested_times(models):
     model = models["half"]
-    with pytest.raises(InputError, match=r"speed trace covers 0 to 0\.05 s, shorter than the "
-                                         r"requested 0 to 0\.1 s"):
+    with pytest.raises(InputError, match=r"requested time_s = 0 to 0\.1 s: must lie inside the "
+                                         r"speed trace, which covers 0 to 0\.05 s"):
         wheel_inputs(model, SINE, SpeedTrace([0.0, 0.05], [10.0, 10.0]), grid(0.1, 1e-3))
-    with pytest.raises(InputError, match="speed trace covers 0.02 to 1 s"):
+    with pytest.raises(InputError, match="which covers 0.02 to 1 s"):
         wheel_inputs(model, SINE, SpeedTrace([0.02, 1.0], [10.0, 10.0]), grid(0.1, 1e-3))
     cycle = load_cycle("NEDC")
-    with pytest.raises(InputError, match="outside cycle 'NEDC'"):
+    with pytest.raises(InputError, match="must lie inside cycle 'NEDC'"):
         wheel_inputs(model, SINE, cycle, grid(1200.0, 0.01))
 
 
 def test_road_shorter_than_the_distance_driven(models):
     road = generate_road(RoadSpectrum.from_class("C"), 50.0, 0.05, rng=1)
     t = grid(5.0, 1e-3)
-    with pytest.raises(InputError, match=r"road of 50 m is shorter than the distance driven: "
-                                         r"the front axle reaches 103\.2 m"):
+    with pytest.raises(InputError, match=r"road length_m = 50: shorter than the distance driven, "
+                                         r"must be >= 103\.2 m"):
         wheel_inputs(models["half"], road, 20.0, t)
     with pytest.raises(InputError, match="shorter than the distance driven"):
         DriveSampler(t, 20.0, road.spacing_m, road.n_points, start_m=WHEELBASE)

@@ -25,7 +25,7 @@ from regensus.errors import InputError
 from regensus.solvers.frequency import current_transfer
 from regensus.model.assembly import build_model
 from regensus.parameters import ParameterSet
-from regensus.excitation.roads import ROAD_CLASSES, RoadSpectrum
+from regensus.excitation.iso8608 import ROAD_CLASSES, RoadSpectrum
 from regensus.solvers.stochastic import expected_power, expected_total_power_vs_speed
 
 MODELS = ("quarter", "half", "full")

@@ -29,9 +29,12 @@ import scipy.signal
 from regensus.errors import InputError
 from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, build_model
-from regensus.excitation.roads import RoadSpectrum, SineRoad, generate_road
+from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.excitation.profiles import generate_road
+from regensus.excitation.sine_road import SineRoad
 from regensus.solvers.timedomain import TimeDomainSimulator, simulate
-from regensus.excitation.wheel_inputs import SpeedTrace, harmonic_wheel_inputs, wheel_inputs
+from regensus.excitation.speed import SpeedTrace
+from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 
 SINE = SineRoad(0.03, 1.0)
 SAMPLES_PER_PERIOD = 200
@@ -534,7 +537,8 @@ def test_simulator_rejects_bad_step(models, step):
 
 @pytest.mark.parametrize("x0", [None, "equilibrium"])
 def test_reduced_simulation_equals_full_state_simulation(x0):
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
 
     model = build_model("full")
     road = generate_road(RoadSpectrum.from_class("C"), 80.0, 0.05, rng=7)
@@ -563,7 +567,8 @@ def test_reduced_simulation_equals_full_state_simulation(x0):
 
 
 def test_two_track_inputs_are_not_reduced():
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
 
     model = build_model("full")
     road = generate_road(RoadSpectrum.from_class("C"), 60.0, 0.05, rng=7, n_tracks=2, track_width_m=1.4)
@@ -596,7 +601,8 @@ def test_static_equilibrium_is_at_rest():
 
 def test_streamed_drive_equals_array_run():
     from regensus.excitation.cycles import load_cycle
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
 
     model = build_model("full")
     cycle = load_cycle("NEDC")
@@ -616,7 +622,8 @@ def test_streamed_drive_equals_array_run():
 def test_streamed_drive_memory_does_not_grow_with_length():
     import tracemalloc
 
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
 
     model = build_model("quarter")
     road = generate_road(RoadSpectrum.from_class("C"), 73000.0, 0.05, rng=5)
@@ -635,7 +642,8 @@ def test_streamed_drive_memory_does_not_grow_with_length():
 
 
 def test_streamed_drive_checks_the_road_length_first():
-    from regensus.excitation.roads import RoadSpectrum, generate_road
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
 
     model = build_model("half")
     road = generate_road(RoadSpectrum.from_class("A"), 100.0, 0.05, rng=1)

@@ -16,7 +16,8 @@ from regensus.errors import InputError, RegensusError
 from regensus.model.assembly import build_model
 from regensus.studies.montecarlo import confidence_interval, realization_seeds
 from regensus.parameters import ParameterSet
-from regensus.excitation.roads import RoadSpectrum, generate_road
+from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.cycle import quasi_stationary_power_w, run_cycle_study
 from regensus.solvers.timedomain import TimeDomainSimulator

@@ -12,19 +12,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
+from regensus import checks
 from regensus.errors import InputError
+from regensus.excitation.profiles import HermiteWeights
+from regensus.excitation.speed import ConstantSpeed, as_speed_profile
 from regensus.model.assembly import SuspensionModel
+from regensus.model.modal import modal_analysis
 
 __all__ = [
-    "SpeedProfile",
-    "ConstantSpeed",
-    "SpeedTrace",
     "WheelInputs",
-    "as_speed_profile",
+    "check_road_covers",
     "check_time_grid",
     "wheel_inputs",
     "road_bandwidth_cycles_per_m",
@@ -38,104 +38,20 @@ __all__ = [
 ]
 
 
-class SpeedProfile(Protocol):
-    """Anything with a speed and a travelled distance as functions of time."""
-
-    def speed_at(self, time_s): ...
-
-    def position_at(self, time_s): ...
-
-
-@dataclass(frozen=True)
-class ConstantSpeed:
-    """A constant vehicle speed [m/s] (0 is a stopped vehicle)."""
-
-    speed_m_per_s: float
-
-    def __post_init__(self) -> None:
-        v = self.speed_m_per_s
-        if not math.isfinite(v) or v < 0:
-            raise InputError(f"speed = {v!r} m/s: must be finite and >= 0")
-
-    @property
-    def duration_s(self) -> float:
-        return math.inf
-
-    def speed_at(self, time_s):
-        return np.full_like(np.asarray(time_s, dtype=float), self.speed_m_per_s)
-
-    def position_at(self, time_s):
-        return self.speed_m_per_s * np.asarray(time_s, dtype=float)
-
-
-@dataclass(frozen=True)
-class SpeedTrace:
-    """A speed trace v(t), linear between samples; its distance is integrated exactly.
-
-    Attributes
-    ----------
-    time_s : ndarray
-        Strictly increasing sample times [s].
-    speed_m_per_s : ndarray
-        Speeds at those times, finite and >= 0 [m/s].
-    """
-
-    time_s: np.ndarray
-    speed_m_per_s: np.ndarray
-
-    def __post_init__(self) -> None:
-        t = np.asarray(self.time_s, dtype=float)
-        v = np.asarray(self.speed_m_per_s, dtype=float)
-        if t.ndim != 1 or v.shape != t.shape:
-            raise InputError(f"speed trace: time_s ({t.shape}) and speed_m_per_s ({v.shape}) "
-                             f"must be 1-D arrays of equal length")
-        if t.size < 2:
-            raise InputError("speed trace: needs at least two samples")
-        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-            raise InputError("speed trace: time_s must be finite and strictly increasing")
-        bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
-        if bad.size:
-            k = int(bad[0])
-            raise InputError(f"speed trace: speed_m_per_s[{k}] = {float(v[k])!r} at t = {float(t[k])!r} s: "
-                             f"speeds must be finite and >= 0")
-        object.__setattr__(self, "time_s", t)
-        object.__setattr__(self, "speed_m_per_s", v)
-        # The piecewise-linear arithmetic (speed, exact distance) is the driving cycle's.
-        from regensus.excitation.cycles import DrivingCycle
-
-        object.__setattr__(self, "_trace", DrivingCycle("speed trace", t, v))
-
-    @property
-    def duration_s(self) -> float:
-        return float(self.time_s[-1] - self.time_s[0])
-
-    def _inside(self, time_s) -> np.ndarray:
-        t = np.asarray(time_s, dtype=float)
-        slack = 1e-12 * max(1.0, abs(float(self.time_s[-1])))
-        if t.size and (t.min() < self.time_s[0] - slack or t.max() > self.time_s[-1] + slack):
-            raise InputError(f"speed trace covers {self.time_s[0]:g} to {self.time_s[-1]:g} s, "
-                             f"shorter than the requested {t.min():g} to {t.max():g} s")
-        return np.clip(t, self.time_s[0], self.time_s[-1])
-
-    def speed_at(self, time_s):
-        return self._trace.speed_at(self._inside(time_s))
-
-    def position_at(self, time_s):
-        """Distance travelled since the first sample [m] (piecewise quadratic, exact)."""
-        return self._trace.position_at(self._inside(time_s))
-
-
-def as_speed_profile(speed) -> SpeedProfile:
-    """A number becomes :class:`ConstantSpeed`; a profile object is returned as it is."""
-    if isinstance(speed, (int, float, np.floating, np.integer)):
-        return ConstantSpeed(float(speed))
-    if hasattr(speed, "speed_at") and hasattr(speed, "position_at"):
-        return speed
-    raise InputError(f"speed {speed!r}: must be a number [m/s] or a speed profile")
-
-
 def check_time_grid(time_s) -> tuple[np.ndarray, float]:
     """Check a uniform time grid and return it with its step.
+
+    Parameters
+    ----------
+    time_s : array_like
+        Sample times [s].
+
+    Returns
+    -------
+    time_s : numpy.ndarray
+        The times as floats.
+    step_s : float
+        The (uniform) step [s].
 
     Raises
     ------
@@ -144,24 +60,55 @@ def check_time_grid(time_s) -> tuple[np.ndarray, float]:
     """
     t = np.asarray(time_s, dtype=float)
     if t.ndim != 1 or t.size < 2:
-        raise InputError(f"time_s: needs a 1-D array of at least 2 samples (got shape {t.shape})")
+        raise InputError(f"time_s shape = {t.shape}: must be a 1-D array of at least 2 samples")
     if not np.all(np.isfinite(t)):
         k = int(np.flatnonzero(~np.isfinite(t))[0])
         raise InputError(f"time_s[{k}] = {float(t[k])!r}: times must be finite")
     steps = np.diff(t)
     if np.any(steps <= 0):
         k = int(np.flatnonzero(steps <= 0)[0])
-        raise InputError(f"time_s[{k + 1}] = {float(t[k + 1])!r} after {float(t[k])!r}: times must be sorted "
-                         f"and strictly increasing")
+        raise InputError(f"time_s[{k + 1}] = {float(t[k + 1])!r}: must be greater than time_s[{k}] = "
+                         f"{float(t[k])!r} (times must be sorted and strictly increasing)")
     step = (t[-1] - t[0]) / (t.size - 1)
     if np.max(np.abs(steps - step)) > 1e-6 * step:
-        raise InputError("time_s: the exact discretization needs a uniform time step "
-                         f"(steps range from {steps.min():g} to {steps.max():g} s)")
+        raise InputError(f"time_s steps = {steps.min():g} to {steps.max():g} s: must be equal (the "
+                         "exact discretization needs a uniform time step)")
     return t, float(step)
 
 
+def check_road_covers(length_m: float, front_axle_end_m: float) -> None:
+    """Refuse a road shorter than the distance the front axle drives.
+
+    Parameters
+    ----------
+    length_m : float
+        Length of the road [m].
+    front_axle_end_m : float
+        Road position of the front axle at the drive's last sample [m].
+
+    Raises
+    ------
+    InputError
+        If the front axle would leave the road.
+    """
+    if front_axle_end_m > length_m:
+        raise InputError(f"road length_m = {length_m:g}: shorter than the distance driven, must be "
+                         f">= {front_axle_end_m:g} m (where the front axle reaches)")
+
+
 def road_bandwidth_cycles_per_m(road) -> float:
-    """Highest spatial frequency a road contains [cycle/m] (for the time-step check)."""
+    """Highest spatial frequency a road contains [cycle/m] (for the time-step check).
+
+    Parameters
+    ----------
+    road : Road
+        A sine road (1 / wavelength), a profile with a known band edge, or a gridded profile
+        (its Nyquist frequency); 0 when none of these is known.
+
+    Returns
+    -------
+    float
+    """
     for attribute in ("max_spatial_frequency_cycles_per_m",):
         value = getattr(road, attribute, None)
         if value is not None:
@@ -180,16 +127,25 @@ def road_bandwidth_cycles_per_m(road) -> float:
 class WheelInputs:
     """Road displacement and rate under each wheel, sampled on a uniform time grid.
 
-    Attributes
+    Parameters
     ----------
     time_s : ndarray, shape (N,)
+        Sample times [s].
     step_s : float
+        Time step [s].
     displacement_m : ndarray, shape (N, n_corners)
+        Road elevation under each wheel [m].
     rate_m_per_s : ndarray, shape (N, n_corners)
+        Its time derivative, slope times speed [m/s].
     front_axle_position_m : ndarray, shape (N,)
-        Road position of the front axle.
+        Road position of the front axle [m].
     speed_m_per_s : ndarray, shape (N,)
+        Vehicle speed [m/s].
     corner_names : tuple of str
+        The model's corners, in column order.
+    identical_groups : tuple of tuple of int, optional
+        Groups of corners known to share identical inputs (same track and position), or
+        None when not known; lets the simulator merge them without comparing arrays.
     """
 
     time_s: np.ndarray
@@ -199,14 +155,18 @@ class WheelInputs:
     front_axle_position_m: np.ndarray
     speed_m_per_s: np.ndarray
     corner_names: tuple
-
-    #: Groups of corners known to share identical inputs (same track and position), or
-    #: None when not known; lets the simulator merge them without comparing arrays.
     identical_groups: tuple | None = None
 
     @classmethod
     def allocate(cls, n_samples: int, n_corners: int) -> np.ndarray:
         """One (N, 2 n_corners) buffer whose halves become displacement and rate (views).
+
+        Parameters
+        ----------
+        n_samples : int
+            N, the number of time samples.
+        n_corners : int
+            Number of wheels.
 
         Column-major, so each wheel's series is written and read contiguously.
         """
@@ -243,17 +203,15 @@ def check_step_resolves(model: SuspensionModel, step_s: float, road_hz: float) -
     InputError
         If either frequency gets fewer than :data:`MIN_SAMPLES_PER_PERIOD` samples per period.
     """
-    from regensus.model.modal import modal_analysis
-
     mechanical_hz = max(m.natural_frequency_hz for m in modal_analysis(model).oscillatory_modes)
     for label, f in (("the road content", road_hz),
                      (f"the {model.name} model's fastest mechanical mode", mechanical_hz)):
         if f > 0 and step_s * f * MIN_SAMPLES_PER_PERIOD > 1.0:
             suggest = 1.0 / (20.0 * f)
             raise InputError(
-                f"time step {step_s:g} s is too coarse for {label} at {f:.4g} Hz "
-                f"(needs at least {MIN_SAMPLES_PER_PERIOD} samples per period, step <= "
-                f"{1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s); use a step of {suggest:.3g} s or less")
+                f"step_s = {step_s:g}: too coarse for {label} at {f:.4g} Hz, must be <= "
+                f"{1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s (at least {MIN_SAMPLES_PER_PERIOD} "
+                f"samples per period); use a step of {suggest:.3g} s or less")
 
 
 def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | None = None,
@@ -265,7 +223,7 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
     model : SuspensionModel
         Gives the corners, their distance behind the front axle and their track.
     road : Road
-        Any road of :mod:`regensus.excitation.roads` (``evaluate(position_m, track)``, ``length_m``).
+        Any road of :class:`~regensus.excitation.sine_road.Road` (``evaluate(position_m, track)``, ``length_m``).
     speed : float or SpeedProfile
         Constant speed [m/s] or a speed trace (e.g. a driving cycle).
     time_s : array_like
@@ -283,21 +241,21 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
     profile = as_speed_profile(speed)
     offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
     if not math.isfinite(offset):
-        raise InputError(f"start_m = {start_m!r}: must be finite")
+        raise checks.invalid("start_m", start_m, "must be a finite number")
     travelled = np.asarray(profile.position_at(t), dtype=float)
     v = np.asarray(profile.speed_at(t), dtype=float)
     if np.any(v < 0) or not np.all(np.isfinite(v)):
-        raise InputError("speed: must be finite and >= 0 at every sample")
+        k = int(np.flatnonzero(~(v >= 0))[0])
+        raise checks.invalid("speed", float(v[k]), f"must be finite and >= 0 at every sample "
+                             f"(not at t = {t[k]:g} s)")
     origin = t[:1] if origin_s is None else np.array([float(origin_s)])
     front = offset + travelled - float(profile.position_at(origin)[0])
     length = float(getattr(road, "length_m", math.inf))
     rear_start = front[0] - max(c.behind_front_axle_m for c in model.corners)
     if rear_start < 0:
-        raise InputError(f"start_m = {offset:g} m: puts a wheel before the road's start "
-                         f"(position {rear_start:g} m)")
-    if front[-1] > length:
-        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
-                         f"axle reaches {front[-1]:g} m")
+        raise InputError(f"start_m = {offset:g}: must put every wheel on the road (a wheel starts "
+                         f"at {rear_start:g} m, before the road's start)")
+    check_road_covers(length, float(front[-1]))
     if check_step:
         check_step_resolves(model, step, float(np.max(v)) * road_bandwidth_cycles_per_m(road))
     nc = model.n_corners
@@ -315,7 +273,20 @@ def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | N
 
 
 def identical_wheel_groups(model: SuspensionModel, n_tracks: int) -> tuple:
-    """Corners that see the same road point at all times (same position and track)."""
+    """Corners that see the same road point at all times (same position and track).
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        Gives each corner's distance behind the front axle and its track.
+    n_tracks : int
+        Tracks of the road: with one, left and right wheels of an axle see the same point.
+
+    Returns
+    -------
+    tuple of tuple of int
+        Corner indices, one group per road point.
+    """
     groups: dict = {}
     for i, corner in enumerate(model.corners):
         key = (corner.behind_front_axle_m, corner.track if n_tracks > 1 else 0)
@@ -341,15 +312,31 @@ class HarmonicWheelInputs:
 
 def harmonic_wheel_inputs(model: SuspensionModel, road, speed_m_per_s: float,
                           start_m: float | None = None) -> HarmonicWheelInputs:
-    """The complex wheel amplitudes that a :class:`~regensus.excitation.roads.SineRoad` gives at a speed.
+    """The complex wheel amplitudes that a :class:`~regensus.excitation.sine_road.SineRoad` gives at a speed.
 
     The same geometry as :func:`wheel_inputs` (start position, delays behind the front
     axle), written as phasors: z(s) = A sin(2 pi s / lambda + phi) at s = s0 + v t - d is
     Re(-i A e^{i (2 pi (s0 - d) / lambda + phi)} e^{i 2 pi (v / lambda) t}).
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        Gives the corners and their distance behind the front axle.
+    road : SineRoad
+        The sine road (amplitude, wavelength, phase).
+    speed_m_per_s : float
+        Constant speed [m/s], >= 0.
+    start_m : float, optional
+        Road position of the front axle at t = 0 [m]; default the rear axle at the origin.
+
+    Returns
+    -------
+    HarmonicWheelInputs
     """
     for attribute in ("amplitude_m", "wavelength_m"):
         if not hasattr(road, attribute):
-            raise InputError("harmonic wheel inputs need a sine road (amplitude_m, wavelength_m)")
+            raise checks.invalid("road", road, "must be a sine road (amplitude_m, wavelength_m) "
+                                 "for harmonic wheel inputs")
     v = float(ConstantSpeed(float(speed_m_per_s)).speed_m_per_s)
     offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
     phase0 = float(getattr(road, "phase_rad", 0.0))
@@ -365,7 +352,7 @@ class DriveSampler:
     The drive (time grid, speed, start position) fixes where each wheel is on the road at
     every sample, so the interpolation weights are computed once per distance behind the
     front axle; each realization then costs a few array operations
-    (:class:`regensus.excitation.roads.HermiteWeights`). The inputs equal those of
+    (:class:`regensus.excitation.profiles.HermiteWeights`). The inputs equal those of
     :func:`wheel_inputs` with the same arguments.
 
     Parameters
@@ -383,8 +370,6 @@ class DriveSampler:
     """
 
     def __init__(self, time_s, speed, spacing_m: float, n_points: int, start_m: float) -> None:
-        from regensus.excitation.roads import HermiteWeights
-
         self.time_s, self.step_s = check_time_grid(time_s)
         profile = as_speed_profile(speed)
         self.speed_m_per_s = np.asarray(profile.speed_at(self.time_s), dtype=float)
@@ -393,10 +378,7 @@ class DriveSampler:
         self.spacing_m = float(spacing_m)
         self.n_points = int(n_points)
         length = self.spacing_m * (self.n_points - 1)
-        if self.front_axle_position_m[-1] > length:
-            raise InputError(f"road of {length:g} m is shorter than the distance driven: the "
-                             f"front axle reaches {self.front_axle_position_m[-1]:g} m")
-        self._weights_type = HermiteWeights
+        check_road_covers(length, float(self.front_axle_position_m[-1]))
         self._weights: dict[float, object] = {}
         self._buffers: dict = {}
         self._work: dict = {}
@@ -405,9 +387,10 @@ class DriveSampler:
         if behind_m not in self._weights:
             position = self.front_axle_position_m - behind_m
             if position[0] < 0:
-                raise InputError(f"start position puts a wheel {behind_m:g} m behind the front "
-                                 f"axle before the road's start")
-            self._weights[behind_m] = self._weights_type.at(position, self.spacing_m, self.n_points)
+                raise InputError(f"start_m = {self.front_axle_position_m[0]:g}: must put every "
+                                 f"wheel on the road (the wheel {behind_m:g} m behind the front "
+                                 f"axle starts before the road's start)")
+            self._weights[behind_m] = HermiteWeights.at(position, self.spacing_m, self.n_points)
         return self._weights[behind_m]
 
     def inputs(self, model: SuspensionModel, road, cache: dict | None = None,
@@ -418,10 +401,26 @@ class DriveSampler:
         wheel position only once. With `reuse_buffers` the returned arrays live in buffers
         this sampler overwrites on its next call for the same model (a Monte Carlo loop
         consumes them at once; fresh large arrays cost page faults every realization).
+
+        Parameters
+        ----------
+        model : SuspensionModel
+            The model whose wheels are sampled.
+        road : RoadProfile
+            A profile on this sampler's grid (same spacing, at least as many points).
+        cache : dict, optional
+            Wheel inputs already evaluated on this road, keyed by (position, track); shared
+            by the models of one realization.
+        reuse_buffers : bool, optional
+            Write into this sampler's buffers for the model (default False: new arrays).
+
+        Returns
+        -------
+        WheelInputs
         """
         if abs(road.spacing_m - self.spacing_m) > 1e-12 * self.spacing_m or road.n_points < self.n_points:
-            raise InputError(f"road grid ({road.spacing_m:g} m x {road.n_points}) differs from the "
-                             f"sampler's ({self.spacing_m:g} m x {self.n_points})")
+            raise InputError(f"road grid = {road.spacing_m:g} m x {road.n_points}: must match the "
+                             f"sampler's grid ({self.spacing_m:g} m x {self.n_points})")
         nc = model.n_corners
         if reuse_buffers:
             key = (model.name, nc)
@@ -456,6 +455,26 @@ def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n
     The drive starts at t = 0 with the front axle at `start_m`. The road's length is checked
     once for the whole drive; each chunk is then evaluated by :func:`wheel_inputs` (the
     step check on the first chunk), so a long drive is never held in memory.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model driven.
+    road : Road
+        The road, long enough for the whole drive.
+    speed : float or SpeedProfile
+        Constant speed [m/s] or a speed trace.
+    step_s : float
+        Time step [s].
+    n_samples : int
+        Samples of the whole drive.
+    start_m : float, optional
+        Road position of the front axle at t = 0 [m]; default the rear axle at the origin.
+
+    Returns
+    -------
+    callable
+        ``u(start, stop)``, an array of shape (stop - start, 2 n_corners).
     """
     profile = as_speed_profile(speed)
     offset = max(c.behind_front_axle_m for c in model.corners) if start_m is None else float(start_m)
@@ -463,9 +482,7 @@ def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n
     travelled = np.asarray(profile.position_at(end), dtype=float)
     front_end = offset + travelled[1] - travelled[0]
     length = float(getattr(road, "length_m", math.inf))
-    if front_end > length:
-        raise InputError(f"road of {length:g} m is shorter than the distance driven: the front "
-                         f"axle reaches {front_end:g} m")
+    check_road_covers(length, float(front_end))
 
     def u(start: int, stop: int) -> np.ndarray:
         # wheel_inputs needs two samples for its grid check; evaluate one extra if needed.

@@ -24,7 +24,7 @@ from scipy.integrate import simpson
 from regensus.errors import InputError
 from regensus.solvers.frequency import current_transfer
 from regensus.model.assembly import SuspensionModel
-from regensus.excitation.roads import RoadSpectrum, isotropic_coherency
+from regensus.excitation.iso8608 import RoadSpectrum, isotropic_coherency
 
 __all__ = ["ExpectedPower", "expected_power", "expected_total_power_vs_speed"]
 

@@ -33,7 +33,8 @@ from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES, build_model
 from regensus.studies.montecarlo import check_confidence, check_realizations, confidence_interval, run_realizations
 from regensus.parameters import ParameterSet
-from regensus.excitation.roads import ROAD_CLASSES, RoadSpectrum, class_power_factor, generate_road
+from regensus.excitation.iso8608 import ROAD_CLASSES, RoadSpectrum, class_power_factor
+from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_total_power_vs_speed
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import DriveSampler

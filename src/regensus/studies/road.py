@@ -11,7 +11,8 @@ from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES, build_model
 from regensus.studies.montecarlo import check_confidence, check_realizations, confidence_interval, run_realizations
 from regensus.parameters import ParameterSet
-from regensus.excitation.roads import RoadSpectrum, generate_road
+from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_power
 from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator

@@ -29,7 +29,7 @@ from regensus.errors import InputError
 from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
 from regensus.parameters import ParameterSet
-from regensus.excitation.roads import SineRoad
+from regensus.excitation.sine_road import SineRoad
 from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs

@@ -1,0 +1,197 @@
+"""Vehicle speed as a function of time: a constant speed, a sampled speed trace, a driving cycle.
+
+Every speed here offers ``speed_at(time_s)`` [m/s] and ``position_at(time_s)`` [m], the
+distance travelled since the start (the exact integral of the speed), which is all the
+road-to-wheel path (:mod:`regensus.excitation.wheel_inputs`) needs. A
+:class:`~regensus.excitation.cycles.DrivingCycle` is such a speed too; :class:`SpeedTrace`
+reuses its piecewise-linear arithmetic for unnamed samples.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from regensus import checks
+from regensus.errors import InputError
+from regensus.excitation.cycles import DrivingCycle
+
+__all__ = ["ConstantSpeed", "SpeedProfile", "SpeedTrace", "as_speed_profile"]
+
+
+class SpeedProfile(Protocol):
+    """Anything with a speed and a travelled distance as functions of time."""
+
+    def speed_at(self, time_s):
+        """Speed [m/s] at times [s].
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s].
+        """
+        ...
+
+    def position_at(self, time_s):
+        """Distance travelled since the start [m] at times [s].
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s].
+        """
+        ...
+
+
+@dataclass(frozen=True)
+class ConstantSpeed:
+    """A constant vehicle speed (0 is a stopped vehicle).
+
+    Parameters
+    ----------
+    speed_m_per_s : float
+        The speed [m/s], finite and >= 0.
+    """
+
+    speed_m_per_s: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "speed_m_per_s",
+                           checks.non_negative("speed_m_per_s", self.speed_m_per_s))
+
+    @property
+    def duration_s(self) -> float:
+        """How long the speed lasts [s]: ``math.inf``."""
+        return math.inf
+
+    def speed_at(self, time_s):
+        """The speed [m/s] at every time.
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s] (any shape).
+
+        Returns
+        -------
+        numpy.ndarray
+            The speed, the shape of ``time_s``.
+        """
+        return np.full_like(np.asarray(time_s, dtype=float), self.speed_m_per_s)
+
+    def position_at(self, time_s):
+        """Distance travelled since t = 0 [m]: speed times time.
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s] (any shape).
+
+        Returns
+        -------
+        numpy.ndarray
+            The distance, the shape of ``time_s``.
+        """
+        return self.speed_m_per_s * np.asarray(time_s, dtype=float)
+
+
+@dataclass(frozen=True)
+class SpeedTrace:
+    """A speed trace v(t), linear between samples; its distance is integrated exactly.
+
+    Parameters
+    ----------
+    time_s : array_like
+        Strictly increasing sample times [s], at least two.
+    speed_m_per_s : array_like
+        Speeds at those times, finite and >= 0 [m/s].
+    """
+
+    time_s: np.ndarray
+    speed_m_per_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.time_s, dtype=float)
+        v = np.asarray(self.speed_m_per_s, dtype=float)
+        if t.ndim != 1 or v.shape != t.shape:
+            raise InputError(f"speed trace speed_m_per_s shape = {v.shape}: must equal time_s "
+                             f"shape {t.shape} (1-D arrays of equal length)")
+        if t.size < 2:
+            raise InputError(f"speed trace samples = {t.size}: must be at least two")
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise checks.invalid("speed trace time_s", t, "must be finite and strictly increasing")
+        bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
+        if bad.size:
+            k = int(bad[0])
+            raise InputError(f"speed trace speed_m_per_s[{k}] = {float(v[k])!r}: speeds must be "
+                             f"finite and >= 0 (at t = {float(t[k])!r} s)")
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "speed_m_per_s", v)
+        # The piecewise-linear arithmetic (speed, exact distance) is the driving cycle's.
+        object.__setattr__(self, "_trace", DrivingCycle("speed trace", t, v))
+
+    @property
+    def duration_s(self) -> float:
+        """Last sample time minus the first [s]."""
+        return float(self.time_s[-1] - self.time_s[0])
+
+    def _inside(self, time_s) -> np.ndarray:
+        t = np.asarray(time_s, dtype=float)
+        slack = 1e-12 * max(1.0, abs(float(self.time_s[-1])))
+        if t.size and (t.min() < self.time_s[0] - slack or t.max() > self.time_s[-1] + slack):
+            raise InputError(f"requested time_s = {t.min():g} to {t.max():g} s: must lie inside "
+                             f"the speed trace, which covers {self.time_s[0]:g} to "
+                             f"{self.time_s[-1]:g} s")
+        return np.clip(t, self.time_s[0], self.time_s[-1])
+
+    def speed_at(self, time_s):
+        """Speed [m/s], linear between samples.
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s] inside the trace (a rounding overshoot of 1e-12 is clipped).
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The speed, the shape of ``time_s``.
+        """
+        return self._trace.speed_at(self._inside(time_s))
+
+    def position_at(self, time_s):
+        """Distance travelled since the first sample [m] (piecewise quadratic, exact).
+
+        Parameters
+        ----------
+        time_s : array_like
+            Query times [s] inside the trace.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            The distance, the shape of ``time_s``.
+        """
+        return self._trace.position_at(self._inside(time_s))
+
+
+def as_speed_profile(speed) -> SpeedProfile:
+    """A number becomes :class:`ConstantSpeed`; a profile object is returned as it is.
+
+    Parameters
+    ----------
+    speed : float or SpeedProfile
+        A constant speed [m/s] or anything with ``speed_at`` and ``position_at``.
+
+    Returns
+    -------
+    SpeedProfile
+    """
+    if isinstance(speed, (int, float, np.floating, np.integer)):
+        return ConstantSpeed(float(speed))
+    if hasattr(speed, "speed_at") and hasattr(speed, "position_at"):
+        return speed
+    raise checks.invalid("speed", speed, "must be a number [m/s] or a speed profile")
