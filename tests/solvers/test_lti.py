@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 import scipy.integrate
@@ -368,8 +370,10 @@ def test_output_quadratic_form(chain):
 
 
 def _one_line(excinfo):
+    """The message, checked to be one line in the style ``NAME = VALUE: RULE``."""
     message = str(excinfo.value)
     assert message and "\n" not in message
+    assert re.match(r"^\S.* = .+?: must ", message), message
     return message
 
 
@@ -377,24 +381,24 @@ def _one_line(excinfo):
     "mutate, fragment",
     [
         (lambda k: k.update(u=np.where(np.arange(3000)[:, None] == 17, np.nan, k["u"])),
-         "u[17, 0]"),
-        (lambda k: k.update(u=k["u"][:, :1]), "columns of B"),
-        (lambda k: k.update(u=k["u"][:, 0]), "columns of B"),
-        (lambda k: k.update(u=k["u"][:1]), "at least 2 samples"),
-        (lambda k: k.update(u=np.zeros((0, 2))), "at least 2 samples"),
-        (lambda k: k.update(u="road"), "not an array"),
-        (lambda k: k.update(step_s=0.0), "step_s=0.0"),
-        (lambda k: k.update(step_s=-1e-3), "step_s=-0.001"),
-        (lambda k: k.update(step_s=float("nan")), "step_s=nan"),
-        (lambda k: k.update(step_s=float("inf")), "step_s=inf"),
-        (lambda k: k.update(step_s="1ms"), "step_s='1ms'"),
-        (lambda k: k.update(x0=np.zeros(4)), "initial state must have 5"),
-        (lambda k: k.update(x0=[0, 0, 0, 0, np.inf]), "x0="),
-        (lambda k: k.update(B=k["B"][:4]), "B has shape (4, 2)"),
-        (lambda k: k.update(C=k["C"][:, :4]), "C has shape (7, 4)"),
-        (lambda k: k.update(D=k["D"][:, :1]), "D has shape (7, 1)"),
-        (lambda k: k.update(A=k["A"][:4]), "A has shape (4, 5)"),
-        (lambda k: k.update(A=np.where(np.eye(5) > 0, np.nan, k["A"])), "A[0, 0]=nan"),
+         "u[17, 0] = nan: must be a finite number"),
+        (lambda k: k.update(u=k["u"][:, :1]), "shape (3000, 1)>: must have shape (N, 2) to match the 2 columns of B"),
+        (lambda k: k.update(u=k["u"][:, 0]), "shape (3000,)>: must have shape (N, 2)"),
+        (lambda k: k.update(u=k["u"][:1]), "number of input samples = 1: must be at least 2"),
+        (lambda k: k.update(u=np.zeros((0, 2))), "number of input samples = 0: must be at least 2"),
+        (lambda k: k.update(u="road"), "u = 'road': must be an array"),
+        (lambda k: k.update(step_s=0.0), "step_s = 0.0: must be a finite number > 0 s"),
+        (lambda k: k.update(step_s=-1e-3), "step_s = -0.001"),
+        (lambda k: k.update(step_s=float("nan")), "step_s = nan"),
+        (lambda k: k.update(step_s=float("inf")), "step_s = inf"),
+        (lambda k: k.update(step_s="1ms"), "step_s = '1ms': must be a number"),
+        (lambda k: k.update(x0=np.zeros(4)), "x0 = <ndarray of shape (4,)>: must have 5 entries"),
+        (lambda k: k.update(x0=[0, 0, 0, 0, np.inf]), "x0[4] = inf: must be a finite number"),
+        (lambda k: k.update(B=k["B"][:4]), "B = <ndarray of shape (4, 2)>: must have 5 rows"),
+        (lambda k: k.update(C=k["C"][:, :4]), "C = <ndarray of shape (7, 4)>: must have 5 columns"),
+        (lambda k: k.update(D=k["D"][:, :1]), "D = <ndarray of shape (7, 1)>: must have 2 columns"),
+        (lambda k: k.update(A=k["A"][:4]), "A = <ndarray of shape (4, 5)>: must be square"),
+        (lambda k: k.update(A=np.where(np.eye(5) > 0, np.nan, k["A"])), "A[0, 0] = nan: must be a finite"),
     ],
 )
 def test_input_errors(chain, mutate, fragment):
@@ -412,29 +416,38 @@ def test_stream_and_option_errors(chain):
     bad_piece = u[100:200].copy()
     bad_piece[5, 1] = np.inf
     cases = [
-        (lambda: sim.simulate(iter([u[:100], bad_piece])), "u[105, 1]=inf"),
-        (lambda: sim.simulate(iter([u[:100], u[100:200, :1]])), "starting at sample 100"),
-        (lambda: sim.simulate(iter([u[:1]])), "at least 2 samples"),
-        (lambda: sim.simulate(iter([])), "0 sample(s)"),
-        (lambda: sim.simulate(lambda a, b: u[a:b]), "n_samples"),
+        (lambda: sim.simulate(iter([u[:100], bad_piece])), "u[105, 1] = inf: must be a finite number"),
+        (lambda: sim.simulate(iter([u[:100], u[100:200, :1]])),
+         "input chunk at sample 100 = <ndarray of shape (100, 1)>: must have shape (samples, 2)"),
+        (lambda: sim.simulate(iter([u[:1]])), "number of input samples = 1: must be at least 2"),
+        (lambda: sim.simulate(iter([])), "number of input samples = 0"),
+        (lambda: sim.simulate(lambda a, b: u[a:b]), "n_samples = None: must be given with a callable"),
         (lambda: sim.simulate(lambda a, b: u[a:b + 1], n_samples=3000, chunk_size=100),
-         "stop - start"),
-        (lambda: sim.simulate(u, n_samples=10), "n_samples=10"),
-        (lambda: sim.simulate(iter([u]), n_samples=2000), "more than n_samples=2000"),
-        (lambda: sim.simulate(iter([u]), n_samples=4000), "gave 3000 samples"),
-        (lambda: sim.simulate(u, integrate_from_index=2999, quadratic_forms={}), "N - 1 = 2999"),
-        (lambda: sim.simulate(u, windows=[(10, 3000)]), "outside the run"),
-        (lambda: sim.simulate(iter([u]), windows=[(10, 3000)]), "outside the run"),
-        (lambda: sim.simulate(u, windows=[(10, 10)]), "empty"),
-        (lambda: sim.simulate(u, windows=[(-1, 10)]), "window start=-1"),
-        (lambda: sim.simulate(u, quadratic_forms={"q": np.eye(8)}), "axis 0 must have length 9"),
-        (lambda: sim.simulate(u, quadratic_forms={"q": np.triu(np.ones((9, 9)))}), "not symmetric"),
-        (lambda: sim.simulate(u, quadratic_forms=[np.eye(9)]), "not a mapping"),
-        (lambda: sim.simulate(u, chunk_size=0), "chunk_size=0"),
+         "u(0, 100) = <ndarray of shape (101, 2)>: must have stop - start = 100 rows"),
+        (lambda: sim.simulate(u, n_samples=10), "n_samples = 10: must equal the 3000 rows of u"),
+        (lambda: sim.simulate(iter([u]), n_samples=2000), "n_samples = 2000: must equal the number "
+                                                          "of samples the input stream gives (it gives more)"),
+        (lambda: sim.simulate(iter([u]), n_samples=4000), "n_samples = 4000: must equal the number "
+                                                          "of samples the input stream gives (3000)"),
+        (lambda: sim.simulate(u, integrate_from_index=2999, quadratic_forms={}),
+         "integrate_from_index = 2999: must be < N - 1 = 2999"),
+        (lambda: sim.simulate(u, windows=[(10, 3000)]), "window = (10, 3000): must satisfy start < stop"),
+        (lambda: sim.simulate(iter([u]), windows=[(10, 3000)]), "(inside the run)"),
+        (lambda: sim.simulate(u, windows=[(10, 10)]), "window = (10, 10): must have stop > start"),
+        (lambda: sim.simulate(u, windows=[(-1, 10)]), "window start = -1: must be an integer >= 0"),
+        (lambda: sim.simulate(u, quadratic_forms={"q": np.eye(8)}),
+         "quadratic form 'q' = <ndarray of shape (8, 8)>: must have 9 rows"),
+        (lambda: sim.simulate(u, quadratic_forms={"q": np.triu(np.ones((9, 9)))}), "must be symmetric"),
+        (lambda: sim.simulate(u, quadratic_forms=[np.eye(9)]), "must be a mapping"),
+        (lambda: sim.simulate(u, chunk_size=0), "chunk_size = 0: must be an integer >= 1"),
         (lambda: LTISimulator(chain["A"], chain["B"], chain["C"], None, 1e-3, method="rk4"),
-         "method='rk4'"),
+         "method = 'rk4': must be one of auto, modal, blocked"),
         (lambda: DiscreteFOH.from_continuous([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], 0.1,
-                                             method="modal"), "impossible"),
+                                             method="modal"), "method = 'modal': must be 'auto' or 'blocked'"),
+        (lambda: DiscreteFOH.from_continuous([[1e4]], [[1.0]], 1.0), "step_s = 1.0: must be small enough"),
+        (lambda: DiscreteFOH.from_continuous([[-1.0]], [[1.0]], 0.1, condition_limit=0.5),
+         "condition_limit = 0.5: must be a number >= 1"),
+        (lambda: output_quadratic_form(chain["C"], None), "D = None: must be a (p, m) matrix"),
     ]
     for call, fragment in cases:
         with pytest.raises(InputError) as excinfo:

@@ -16,15 +16,13 @@ on its own.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import scipy.linalg
 
-from regensus.errors import InputError
-from regensus.checks import format_value
+from regensus import checks
 from regensus.solvers.lti.validate import symmetric_form, system_matrices, time_step
 
 __all__ = ["DEFAULT_CONDITION_LIMIT", "METHODS", "ModalBasis", "DiscreteFOH"]
@@ -105,6 +103,34 @@ class ModalBasis:
     condition: float
     residual: float
 
+
+
+def _exact_step(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``Phi``, the weight of ``u_k`` and the weight of ``u_{k+1} - u_k`` over one step."""
+    n, m = B.shape
+    # Same augmented matrix as scipy.signal.lsim(interp=True): third block is
+    # u_{k+1} - u_k (not the slope) so the exponential does not see a 1/h factor.
+    M = np.zeros((n + 2 * m, n + 2 * m))
+    M[:n, :n] = A * h
+    M[:n, n:n + m] = B * h
+    M[n:n + m, n + m:] = np.eye(m)
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported below
+        E = scipy.linalg.expm(M)
+    if not np.all(np.isfinite(E)):
+        raise checks.invalid("step_s", h, "must be small enough that expm(A * step_s) is finite "
+                                          "(a pole grows too fast for this step)")
+    return E[:n, :n].copy(), E[:n, n:n + m].copy(), E[:n, n + m:].copy()
+
+
+def _modal_rejection(modal: ModalBasis, condition_limit: float) -> str:
+    """Why "auto" must not use `modal` (empty when it may)."""
+    if modal.condition > condition_limit:
+        return (f"modal basis condition {modal.condition:.3g} exceeds "
+                f"condition_limit {float(condition_limit):.3g}")
+    if not modal.residual <= _MODAL_RESIDUAL_LIMIT:
+        return (f"modal reconstruction residual {modal.residual:.3g} exceeds "
+                f"{_MODAL_RESIDUAL_LIMIT:.0e}")
+    return ""
 
 def _modal_basis(A: np.ndarray, phi: np.ndarray) -> tuple[ModalBasis | None, str]:
     """Diagonalise ``A``; return (basis, "") or (None, why it is unusable)."""
@@ -234,7 +260,7 @@ class DiscreteFOH:
             ``"auto"`` uses the modal path when the eigenvector matrix (unit columns)
             has condition <= ``condition_limit`` and the modal form reproduces ``Phi``
             to 1e-10 (relative), else the blocked recursion. ``"modal"`` raises
-            :class:`InputError` when ``A`` cannot be diagonalised at all.
+            :class:`~regensus.errors.InputError` when ``A`` cannot be diagonalised at all.
         condition_limit : float
             Largest eigenvector condition number accepted by ``"auto"``.
 
@@ -244,37 +270,15 @@ class DiscreteFOH:
         """
         A, B = system_matrices(A, B)
         h = time_step(step_s)
-        if method not in METHODS:
-            raise InputError(f"method={method!r} is unknown; it must be one of {METHODS}")
-        if not (isinstance(condition_limit, numbers.Real) and condition_limit >= 1.0):
-            raise InputError(f"condition_limit={format_value(condition_limit)} is invalid; it must be >= 1")
-        n, m = B.shape
-        # Same augmented matrix as scipy.signal.lsim(interp=True): third block is
-        # u_{k+1} - u_k (not the slope) so the exponential does not see a 1/h factor.
-        M = np.zeros((n + 2 * m, n + 2 * m))
-        M[:n, :n] = A * h
-        M[:n, n:n + m] = B * h
-        M[n:n + m, n + m:] = np.eye(m)
-        E = scipy.linalg.expm(M)
-        if not np.all(np.isfinite(E)):
-            raise InputError(f"expm(A*h) overflows for step_s={h!r}; the system grows too fast "
-                             f"for this step (unstable pole times step too large)")
-        phi = E[:n, :n].copy()
-        g_u = E[:n, n:n + m].copy()
-        g_delta = E[:n, n + m:].copy()
+        method = checks.one_of("method", method, METHODS)
+        limit = checks.real("condition_limit", condition_limit)
+        if not limit >= 1.0:  # inf accepted: always modal when A is diagonalisable
+            raise checks.invalid("condition_limit", limit, "must be a number >= 1")
+        phi, g_u, g_delta = _exact_step(A, B, h)
         modal, why = _modal_basis(A, phi)
-        if modal is None:
-            reason = why
-        elif modal.condition > condition_limit:
-            reason = (f"modal basis condition {modal.condition:.3g} exceeds "
-                      f"condition_limit {float(condition_limit):.3g}")
-        elif not modal.residual <= _MODAL_RESIDUAL_LIMIT:
-            reason = (f"modal reconstruction residual {modal.residual:.3g} exceeds "
-                      f"{_MODAL_RESIDUAL_LIMIT:.0e}")
-        else:
-            reason = ""
+        reason = why if modal is None else _modal_rejection(modal, limit)
         if method == "modal" and modal is None:
-            raise InputError(f"method='modal' is impossible: {why}; use 'auto' or 'blocked'")
+            raise checks.invalid("method", method, f"must be 'auto' or 'blocked' for this A ({why})")
         chosen = method if method != "auto" else ("modal" if not reason else "blocked")
         return cls(
             A=A, B=B, step_s=h, phi=phi,

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.solvers.lti.discretize import DiscreteFOH
 from regensus.solvers.lti.validate import real_matrix, symmetric_form
 
@@ -118,7 +118,8 @@ def output_quadratic_form(C: Any, D: Any, weight: Any = None) -> np.ndarray:
     C = real_matrix("C", C, (None, None))
     p, n = C.shape
     if D is None:
-        raise InputError("D=None is ambiguous here; pass a (p, m) matrix (zeros if no feedthrough)")
+        raise checks.invalid("D", None, "must be a (p, m) matrix here (zeros when there is no "
+                                        "feedthrough): None does not tell m")
     D = real_matrix("D", D, (p, None))
     m = D.shape[1]
     W = np.eye(p) if weight is None else symmetric_form("weight", weight, p)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.solvers.lti.discretize import DEFAULT_CONDITION_LIMIT, DiscreteFOH
 from regensus.solvers.lti.moments import IntervalIntegrals, MomentAccumulator, form_values
 from regensus.solvers.lti.propagate import Propagator
@@ -331,8 +331,8 @@ class _Run:
                 return
         L = chunk.shape[0]
         if self.total is not None and self.count + L > self.total:
-            raise InputError(f"input stream gives more than n_samples={self.total} samples; "
-                             f"it must give exactly n_samples")
+            raise checks.invalid("n_samples", self.total, "must equal the number of samples the "
+                                                          "input stream gives (it gives more)")
         if L > self.capacity:  # a stream chunk never exceeds chunk_size; guard anyway
             self._allocate(L)
         pairs = self.ws["pairs"][:L]  # [u_k, u_{k+1}] of each step
@@ -400,8 +400,8 @@ class _Run:
         """Check the run's length once the input is exhausted."""
         require_one_step(self.count)
         if self.total is not None and self.count != self.total:
-            raise InputError(f"input stream gave {self.count} samples but n_samples={self.total}; "
-                             f"it must give exactly n_samples")
+            raise checks.invalid("n_samples", self.total, f"must equal the number of samples the "
+                                                          f"input stream gives ({self.count})")
         if self.total is None:
             intervals_inside(start, extra, self.count)
 

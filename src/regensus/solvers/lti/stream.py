@@ -8,14 +8,12 @@ length is coalesced or split (:func:`rechunk`).
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Iterable, Iterator
 from typing import Any
 
 import numpy as np
 
-from regensus.checks import format_value
-from regensus.errors import InputError
+from regensus import checks
 
 __all__ = ["DEFAULT_CHUNK_SIZE", "check_chunk", "rechunk", "input_source", "require_one_step"]
 
@@ -25,7 +23,7 @@ __all__ = ["DEFAULT_CHUNK_SIZE", "check_chunk", "rechunk", "input_source", "requ
 DEFAULT_CHUNK_SIZE = 2**14
 
 
-def check_chunk(chunk: Any, m: int, offset: int, what: str) -> np.ndarray:
+def check_chunk(chunk: Any, m: int, offset: int, name: str) -> np.ndarray:
     """One chunk of input samples as a finite float (L, m) array.
 
     Parameters
@@ -35,9 +33,9 @@ def check_chunk(chunk: Any, m: int, offset: int, what: str) -> np.ndarray:
     m : int
         Number of inputs (columns of ``B``).
     offset : int
-        Index of the chunk's first sample in the run (for the error message).
-    what : str
-        What the chunk is, for the error message ("input u", "input chunk").
+        Index of the chunk's first sample in the run (names a bad sample ``u[k, j]``).
+    name : str
+        What the chunk is, for the error message ("u[0:100]", "input chunk at sample 0").
 
     Returns
     -------
@@ -46,18 +44,16 @@ def check_chunk(chunk: Any, m: int, offset: int, what: str) -> np.ndarray:
     try:
         arr = np.asarray(chunk, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise InputError(f"{what} starting at sample {offset} is not numeric; "
-                         f"inputs must be real arrays of shape (samples, {m})") from exc
+        raise checks.invalid(name, chunk, f"must be a real array of shape (samples, {m})") from exc
     if arr.ndim == 1 and m == 1:
         arr = arr[:, None]
     if arr.ndim != 2 or arr.shape[1] != m:
-        raise InputError(f"{what} starting at sample {offset} has shape {arr.shape}; "
-                         f"it must be (samples, {m}) to match the {m} columns of B")
+        raise checks.invalid(name, arr, f"must have shape (samples, {m}) to match the {m} "
+                                        f"columns of B")
     finite = np.isfinite(arr)
     if not finite.all():
         row, col = (int(i) for i in np.argwhere(~finite)[0])
-        raise InputError(f"input u[{offset + row}, {col}]={float(arr[row, col])!r} is not finite; "
-                         f"inputs must be finite")
+        raise checks.invalid(f"u[{offset + row}, {col}]", arr[row, col], "must be a finite number")
     return arr
 
 
@@ -119,30 +115,28 @@ def input_source(
     """
     if callable(u) and not isinstance(u, np.ndarray):
         if n_samples is None:
-            raise InputError("n_samples=None with a callable input; pass n_samples, the number "
-                             "of samples u(start, stop) can produce")
+            raise checks.invalid("n_samples", None, "must be given with a callable input "
+                                                    "u(start, stop): the number of samples it gives")
         total = _sample_count(n_samples)
         return _callable_chunks(u, m, total, chunk_size), total
     if isinstance(u, (np.ndarray, list, tuple)):
         try:
             arr = np.asarray(u, dtype=float)
         except (TypeError, ValueError) as exc:
-            raise InputError(f"u={format_value(u)} is not a numeric array; "
-                             f"it must have shape (N, {m})") from exc
+            raise checks.invalid("u", u, f"must be a real array of shape (N, {m})") from exc
         if arr.ndim == 1 and m == 1:
             arr = arr[:, None]
         if arr.ndim != 2 or arr.shape[1] != m:
-            raise InputError(f"u has shape {arr.shape}; it must be (N, {m}) to match the "
-                             f"{m} columns of B")
+            raise checks.invalid("u", arr, f"must have shape (N, {m}) to match the {m} columns of B")
         if n_samples is not None and _sample_count(n_samples) != arr.shape[0]:
-            raise InputError(f"n_samples={n_samples} but u has {arr.shape[0]} rows; "
-                             f"they must be equal (or leave n_samples=None)")
+            raise checks.invalid("n_samples", n_samples,
+                                 f"must equal the {arr.shape[0]} rows of u (or be None)")
         return _array_chunks(arr, m, chunk_size), arr.shape[0]
     if isinstance(u, Iterable) and not isinstance(u, (str, bytes)):
         total = None if n_samples is None else _sample_count(n_samples)
         return rechunk(_stream_pieces(iter(u), m), chunk_size), total
-    raise InputError(f"u={format_value(u)} is not an array, an iterable of chunks or a callable "
-                     f"u(start, stop); inputs must be one of these")
+    raise checks.invalid("u", u, "must be an array, an iterable of chunks or a callable "
+                                 "u(start, stop)")
 
 
 def require_one_step(count: int) -> None:
@@ -154,39 +148,33 @@ def require_one_step(count: int) -> None:
         Number of input samples.
     """
     if count < 2:
-        raise InputError(f"input has {count} sample(s); at least 2 samples (one step) are needed")
+        raise checks.invalid("number of input samples", count, "must be at least 2 (one step)")
 
 
 def _callable_chunks(u: Any, m: int, total: int, chunk_size: int) -> Iterator[np.ndarray]:
     for start in range(0, total, chunk_size):
         stop = min(start + chunk_size, total)
-        arr = check_chunk(u(start, stop), m, start, "input chunk u(start, stop)")
+        name = f"u({start}, {stop})"
+        arr = check_chunk(u(start, stop), m, start, name)
         if arr.shape[0] != stop - start:
-            raise InputError(
-                f"input chunk u({start}, {stop}) has {arr.shape[0]} rows; "
-                f"it must have stop - start = {stop - start}"
-            )
+            raise checks.invalid(name, arr, f"must have stop - start = {stop - start} rows")
         yield arr
 
 
 def _array_chunks(arr: np.ndarray, m: int, chunk_size: int) -> Iterator[np.ndarray]:
     for start in range(0, arr.shape[0], chunk_size):
-        yield check_chunk(arr[start:start + chunk_size], m, start, "input u")
+        stop = min(start + chunk_size, arr.shape[0])
+        yield check_chunk(arr[start:stop], m, start, f"u[{start}:{stop}]")
 
 
 def _stream_pieces(iterator: Iterator[Any], m: int) -> Iterator[np.ndarray]:
     offset = 0
     for piece in iterator:
-        arr = check_chunk(piece, m, offset, "input chunk")
+        arr = check_chunk(piece, m, offset, f"input chunk at sample {offset}")
         offset += arr.shape[0]
         if arr.shape[0]:
             yield arr
 
 
 def _sample_count(n_samples: Any) -> int:
-    if isinstance(n_samples, bool) or not isinstance(n_samples, numbers.Integral):
-        raise InputError(f"n_samples={format_value(n_samples)} is not an integer; it must be >= 2")
-    if n_samples < 2:
-        raise InputError(f"n_samples={n_samples} is too small; "
-                         f"at least 2 samples (one step) are needed")
-    return int(n_samples)
+    return checks.integer("n_samples", n_samples, minimum=2)

@@ -1,21 +1,19 @@
 """Input checks of the LTI solver: system matrices, time step, quadratic forms, sample indices.
 
 Every check returns the cleaned value and raises :class:`~regensus.errors.InputError` with
-a one-line message. The other modules of :mod:`regensus.solvers.lti` validate their
-arguments here, so each rule is stated once.
+one line in the project's style ``NAME = VALUE: RULE`` (:mod:`regensus.checks`), e.g.
+``A[0, 0] = nan: must be a finite number``. The other modules of
+:mod:`regensus.solvers.lti` validate their arguments here, so each rule is stated once.
 """
 
 from __future__ import annotations
 
-import math
-import numbers
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
-from regensus.checks import format_value
-from regensus.errors import InputError
+from regensus import checks
 
 __all__ = [
     "real_matrix",
@@ -55,18 +53,16 @@ def real_matrix(name: str, value: Any, shape: tuple[int | None, int | None],
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise InputError(f"{name}={format_value(value)} is not numeric; it must be a real matrix") from exc
+        raise checks.invalid(name, value, "must be a real matrix") from exc
     if arr.ndim != 2:
-        raise InputError(f"{name} has shape {arr.shape}; it must be a 2-D matrix")
+        raise checks.invalid(name, arr, "must be a 2-D matrix")
     for axis, want in enumerate(shape):
         if want is not None and arr.shape[axis] != want:
-            raise InputError(
-                f"{name} has shape {arr.shape}; axis {axis} must have length {want} {rule}"
-            )
+            what = "rows" if axis == 0 else "columns"
+            raise checks.invalid(name, arr, f"must have {want} {what} {rule}")
     if not np.all(np.isfinite(arr)):
-        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-        raise InputError(f"{name}[{bad[0]}, {bad[1]}]={float(arr[bad])!r} is not finite; "
-                         f"system matrices must be finite")
+        row, col = (int(i) for i in np.argwhere(~np.isfinite(arr))[0])
+        raise checks.invalid(f"{name}[{row}, {col}]", arr[row, col], "must be a finite number")
     return arr
 
 
@@ -82,13 +78,7 @@ def time_step(step_s: Any) -> float:
     -------
     float
     """
-    if isinstance(step_s, bool) or not isinstance(step_s, numbers.Real):
-        raise InputError(f"step_s={format_value(step_s)} is not a real number; "
-                         f"it must be a finite time step > 0 s")
-    value = float(step_s)
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(f"step_s={value!r} is invalid; the time step must be finite and > 0 s")
-    return value
+    return checks.positive("step_s", step_s, unit="s")
 
 
 def system_matrices(A: Any, B: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -108,10 +98,10 @@ def system_matrices(A: Any, B: Any) -> tuple[np.ndarray, np.ndarray]:
     A = real_matrix("A", A, (None, None))
     n = A.shape[0]
     if A.shape[1] != n or n == 0:
-        raise InputError(f"A has shape {A.shape}; it must be square with at least one state")
+        raise checks.invalid("A", A, "must be square with at least one state")
     B = real_matrix("B", B, (n, None))
     if B.shape[1] == 0:
-        raise InputError(f"B has shape {B.shape}; the system needs at least one input column")
+        raise checks.invalid("B", B, "must have at least one column (input)")
     return A, B
 
 
@@ -133,14 +123,12 @@ def symmetric_form(name: str, Q: Any, size: int) -> np.ndarray:
     ndarray, shape (size, size)
         ``(Q + Q^T) / 2``.
     """
-    Q = real_matrix(f"quadratic form {name!r}", Q, (size, size), "(n + 2m for w = [x; u; d])")
+    label = f"quadratic form {name!r}"
+    Q = real_matrix(label, Q, (size, size), "(n + 2m, for w = [x; u; d])")
     scale = float(np.max(np.abs(Q))) if Q.size else 0.0
     asym = float(np.max(np.abs(Q - Q.T))) if Q.size else 0.0
     if asym > 1e-12 * scale:
-        raise InputError(
-            f"quadratic form {name!r} is not symmetric (max |Q - Q^T| = {asym:.3g}); "
-            f"it must be symmetric, size n + 2m = {size}"
-        )
+        raise checks.invalid(label, Q, f"must be symmetric (max |Q - Q^T| is {asym:.3g})")
     return 0.5 * (Q + Q.T)
 
 
@@ -161,12 +149,12 @@ def named_forms(quadratic_forms: Any, size: int) -> dict[str, np.ndarray]:
     if quadratic_forms is None:
         return {}
     if not isinstance(quadratic_forms, Mapping):
-        raise InputError(f"quadratic_forms={format_value(quadratic_forms)} is not a mapping; it must map "
-                         f"names to symmetric ({size}, {size}) matrices")
+        raise checks.invalid("quadratic_forms", quadratic_forms,
+                             f"must be a mapping of names to symmetric ({size}, {size}) matrices")
     forms = {}
     for name, Q in quadratic_forms.items():
         if not isinstance(name, str):
-            raise InputError(f"quadratic form name {name!r} is not a string; names must be str")
+            raise checks.invalid("quadratic form name", name, "must be a str")
         forms[name] = symmetric_form(name, Q, size)
     return forms
 
@@ -189,9 +177,7 @@ def sample_index(name: str, value: Any, allow_none: bool = False) -> int | None:
     """
     if value is None and allow_none:
         return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
-        raise InputError(f"{name}={format_value(value)} is invalid; it must be a sample index >= 0")
-    return int(value)
+    return checks.integer(name, value, minimum=0)
 
 
 def chunk_length(chunk_size: Any) -> int:
@@ -206,11 +192,7 @@ def chunk_length(chunk_size: Any) -> int:
     -------
     int
     """
-    if (isinstance(chunk_size, bool) or not isinstance(chunk_size, numbers.Integral)
-            or chunk_size < 1):
-        raise InputError(f"chunk_size={format_value(chunk_size)} is invalid; "
-                         f"it must be an integer >= 1")
-    return int(chunk_size)
+    return checks.integer("chunk_size", chunk_size, minimum=1)
 
 
 def initial_state(x0: Any, n: int) -> np.ndarray:
@@ -233,15 +215,13 @@ def initial_state(x0: Any, n: int) -> np.ndarray:
     try:
         x0 = np.array(x0, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise InputError(f"x0={format_value(x0)} is not numeric; "
-                         f"it must be {n} real numbers") from exc
+        raise checks.invalid("x0", x0, f"must be {n} real numbers (the initial state)") from exc
     if x0.ndim not in (1, 2) or x0.size != n or (x0.ndim == 2 and 1 not in x0.shape):
-        raise InputError(f"x0 has shape {x0.shape}; "
-                         f"the initial state must have {n} entries")
+        raise checks.invalid("x0", x0, f"must have {n} entries (the initial state)")
     x0 = x0.reshape(n)
     if not np.all(np.isfinite(x0)):
-        raise InputError(f"x0={format_value(x0.tolist())} is not finite; "
-                         f"the initial state must be finite")
+        bad = int(np.flatnonzero(~np.isfinite(x0))[0])
+        raise checks.invalid(f"x0[{bad}]", x0[bad], "must be a finite number")
     return x0
 
 
@@ -262,12 +242,11 @@ def sample_windows(windows: Any) -> list[tuple[int, int | None]]:
         try:
             a, b = item
         except (TypeError, ValueError) as exc:
-            raise InputError(f"window {format_value(item)} is not a (start, stop) pair of sample "
-                             f"indices") from exc
+            raise checks.invalid("window", item, "must be a (start, stop) pair of sample indices") from exc
         a = sample_index("window start", a)
         b = sample_index("window stop", b, allow_none=True)
         if b is not None and b <= a:
-            raise InputError(f"window ({a}, {b}) is empty; stop must be > start")
+            raise checks.invalid("window", (a, b), "must have stop > start (at least one step)")
         checked.append((a, b))
     return checked
 
@@ -286,9 +265,9 @@ def intervals_inside(start: int, windows: list[tuple[int, int | None]], n_sample
     """
     last = n_samples - 1
     if start >= last:
-        raise InputError(f"integrate_from_index={start} leaves no step; it must be < "
-                         f"N - 1 = {last}")
+        raise checks.invalid("integrate_from_index", start,
+                             f"must be < N - 1 = {last} (leave at least one step)")
     for a, b in windows:
         if a >= last or (b is not None and b > last):
-            raise InputError(f"window ({a}, {b}) is outside the run; indices must satisfy "
-                             f"start < stop <= N - 1 = {last}")
+            raise checks.invalid("window", (a, b),
+                                 f"must satisfy start < stop <= N - 1 = {last} (inside the run)")
