@@ -2,14 +2,13 @@
 
 The rule (``regensus.output.claims.claim_verdict``): a claim ``does not hold`` when the part
 that carries the paper's conclusion fails, holds ``partly`` when that part holds and another
-fails, and ``holds`` when every part holds. The run is the session fixture ``reproduce_run``
+fails, and ``holds`` when every part holds. The run is the session fixture ``run``
 of conftest.py (2 realizations).
 """
 
 from __future__ import annotations
 
 import html
-import json
 
 import pytest
 
@@ -76,17 +75,6 @@ def test_rule_text_names_every_verdict():
 
 
 # --- the real run -------------------------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def run(reproduce_run):
-    assert reproduce_run.code == 0, reproduce_run.stderr
-    return reproduce_run
-
-
-@pytest.fixture(scope="module")
-def summary(run):
-    return json.loads((run.out / "summary.json").read_text(encoding="utf-8"))
-
 
 @pytest.fixture(scope="module")
 def claims(summary):

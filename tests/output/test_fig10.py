@@ -3,12 +3,11 @@ speeds as time-domain markers, in the figure and in fig10.csv.
 
 fig10.csv holds both in one table: first the paper's speeds (``method`` = ``time``, the rows
 the file always had), then the dense curve (``method`` = ``frequency``). The run is the
-session fixture ``reproduce_run`` of conftest.py.
+session fixture ``run`` of conftest.py.
 """
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -26,12 +25,6 @@ SAMPLES_PER_PERIOD = 200
 
 
 @pytest.fixture(scope="module")
-def run(reproduce_run):
-    assert reproduce_run.code == 0, reproduce_run.stderr
-    return reproduce_run
-
-
-@pytest.fixture(scope="module")
 def table(run):
     columns = read_csv(run.out / "fig10.csv")
     return {name: (values if name == "method" else np.array([float(v) for v in values]))
@@ -43,7 +36,7 @@ def rows(table, method: str) -> dict:
     return {name: values[pick] if name != "method" else None for name, values in table.items()}
 
 
-def test_csv_has_the_paper_speeds_first_then_the_dense_curve(run, table):
+def test_csv_has_the_paper_speeds_first_then_the_dense_curve(table, summary):
     methods = table["method"]
     n = len(PAPER_SPEEDS_M_PER_S)
     assert methods == ["time"] * n + ["frequency"] * (len(methods) - n)
@@ -56,7 +49,6 @@ def test_csv_has_the_paper_speeds_first_then_the_dense_curve(run, table):
     assert v.tolist() == SINE_CURVE_SPEEDS_M_PER_S.tolist()
     # the paper's speeds lie on the dense grid, so markers and curve compare without interpolation
     assert set(PAPER_SPEEDS_M_PER_S) <= set(v.tolist())
-    summary = json.loads((run.out / "summary.json").read_text(encoding="utf-8"))
     data = summary["figures"]["10"]["data"]
     for name in MODEL_NAMES:
         assert time_rows[f"{name}_total_power_w"].tolist() == data[name]["total_power_w"]
@@ -65,7 +57,7 @@ def test_csv_has_the_paper_speeds_first_then_the_dense_curve(run, table):
                                        VEHICLE_SCALE[name] * part[f"{name}_total_power_w"], rtol=1e-15)
 
 
-def test_dense_curve_finds_the_peak_the_paper_speeds_miss(run, table):
+def test_dense_curve_finds_the_peak_the_paper_speeds_miss(table, summary):
     """Wavelength 1 m: the excitation frequency in Hz is the speed in m/s, so the quarter
     model's power peaks at its main power peak, 8.6 Hz, i.e. 8.6 m/s."""
     curve = rows(table, "frequency")
@@ -74,7 +66,6 @@ def test_dense_curve_finds_the_peak_the_paper_speeds_miss(run, table):
     k = int(np.argmax(power))
     assert 0 < k < v.size - 1, "the maximum is inside the grid, not at an end"
     assert abs(v[k] - 8.6) <= 0.1
-    summary = json.loads((run.out / "summary.json").read_text(encoding="utf-8"))
     fig7_peaks = summary["figures"]["7"]["data"]["quarter"]["peaks"]
     main_peak_hz = max(fig7_peaks, key=lambda p: p[1])[0]
     grid_step = v[1] - v[0]

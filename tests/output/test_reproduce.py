@@ -181,17 +181,6 @@ class ReportParser(HTMLParser):
 # --- the run -----------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
-def run(reproduce_run):
-    assert reproduce_run.code == 0, reproduce_run.stderr
-    return reproduce_run
-
-
-@pytest.fixture(scope="module")
-def summary(run):
-    return json.loads((run.out / "summary.json").read_text(encoding="utf-8"))
-
-
-@pytest.fixture(scope="module")
 def report(run):
     text = (run.out / "report.html").read_text(encoding="utf-8")
     parser = ReportParser()
