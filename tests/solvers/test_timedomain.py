@@ -490,43 +490,45 @@ def half_sim(models):
 @pytest.mark.parametrize("shape", [(100, 3), (100,), (100, 4, 1), (100, 8)])
 def test_run_rejects_mismatched_input_shapes(half_sim, shape):
     model, sim, _ = half_sim
-    with pytest.raises(InputError, match=r"inputs of shape .*needs \(N, 4\)"):
+    with pytest.raises(InputError, match=r"^inputs = <ndarray of shape .*>: must have shape \(N, 4\)"):
         sim.run(np.zeros(shape))
 
 
 def test_run_rejects_wheel_inputs_of_another_model_or_step(half_sim, models):
     model, sim, _ = half_sim
     t = grid(0.1, 1e-3)
-    with pytest.raises(InputError, match="wheel inputs for wheels"):
+    with pytest.raises(InputError, match=r"^inputs.corner_names = \('FL', .*: must be the half model's wheels"):
         sim.run(wheel_inputs(models["full"], SINE, 10.0, t))
-    with pytest.raises(InputError, match="sampled every 0.002 s"):
+    with pytest.raises(InputError, match="^inputs.step_s = 0.002: must equal the simulator's step 0.001 s"):
         sim.run(wheel_inputs(model, SINE, 10.0, grid(0.1, 2e-3)))
 
 
 @pytest.mark.parametrize("start", [-0.01, 0.1, 0.5, math.nan, math.inf])
 def test_run_rejects_averaging_start_outside_the_run(half_sim, start):
     model, sim, inputs = half_sim
-    with pytest.raises(InputError, match="averaging_start_s"):
+    with pytest.raises(InputError, match=r"^averaging_start_s = .*: must (be a number|lie in \[0, 0.1\) s)"):
         sim.run(inputs, averaging_start_s=start)
 
 
 def test_run_rejects_bad_initial_state_and_inputs(half_sim):
     model, sim, inputs = half_sim
-    with pytest.raises(InputError, match="x0"):
+    with pytest.raises(InputError, match=r"^x0 = <ndarray of shape \(3,\)>: must have"):
         sim.run(inputs, x0=np.zeros(3))
-    with pytest.raises(InputError, match="x0"):
+    with pytest.raises(InputError, match=r"^x0\[0\] = nan: must be a finite number"):
         sim.run(inputs, x0=np.full(model.n_states, np.nan))
+    with pytest.raises(InputError, match="^x0 = 'rest': must be a state vector"):
+        sim.run(inputs, x0="rest")
     u = inputs.stacked.copy()
     u[5, 1] = np.nan
-    with pytest.raises(InputError, match="finite"):
+    with pytest.raises(InputError, match=r"^u\[5, 1\] = nan: must be a finite number"):
         sim.run(u)
-    with pytest.raises(InputError, match="harvest window"):
+    with pytest.raises(InputError, match=r"^harvest window = \(0.05, 0.2\): must lie inside the run"):
         sim.run(inputs, harvest_windows_s=[(0.05, 0.2)])
 
 
 @pytest.mark.parametrize("step", [0.0, -1e-3, math.nan])
 def test_simulator_rejects_bad_step(models, step):
-    with pytest.raises(InputError, match="step"):
+    with pytest.raises(InputError, match="^step_s = .*: must be a finite number > 0 s"):
         TimeDomainSimulator(models["quarter"], step)
 
 
@@ -551,7 +553,7 @@ def test_reduced_simulation_equals_full_state_simulation(x0):
     b = plain.run(inputs, x0=x0, averaging_start_s=1.0)
     assert reduced._reduced, "the reduced system was not used"
     (entry,) = reduced._reduced.values()
-    assert entry is not None and entry[2].shape == (18, 10)  # heave, pitch, 2 wheels, 2 coils
+    assert entry is not None and entry.basis.shape == (18, 10)  # heave, pitch, 2 wheels, 2 coils
     for name, series in b.series.items():
         # Roll is zero by symmetry: judge its rounding noise on the pitch scale.
         reference = b.series["pitch_acceleration_rad_per_s2"] if name.startswith("roll") else series
@@ -639,6 +641,19 @@ def test_streamed_drive_memory_does_not_grow_with_length():
     assert peaks[1] < 1.25 * peaks[0]
     dense_input_bytes = 3_600_001 * 2 * model.n_corners * 8
     assert peaks[1] < 0.2 * dense_input_bytes
+
+
+@pytest.mark.parametrize("duration", [0.0005, math.nan, math.inf, "10 s"])
+def test_streamed_drive_rejects_a_drive_shorter_than_one_step(duration):
+    sim = TimeDomainSimulator(build_model("quarter"), 1e-3)
+    with pytest.raises(InputError, match=r"^duration_s = .*: must be a (finite )?number"):
+        sim.run_drive(SINE, 10.0, duration)
+
+
+def test_static_equilibrium_needs_a_height_and_a_rate_per_wheel():
+    sim = TimeDomainSimulator(build_model("half"), 1e-3)
+    with pytest.raises(InputError, match=r"^u0 = <ndarray of shape \(2,\)>: must have 4 values"):
+        sim.static_equilibrium([0.01, 0.02])
 
 
 def test_streamed_drive_checks_the_road_length_first():
