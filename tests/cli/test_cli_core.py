@@ -210,8 +210,8 @@ def bad_files(tmp_path):
 
 
 BAD_INPUTS = [
-    (["freq", "--fmin", "5", "--fmax", "1"], "fmin must be below fmax"),
-    (["freq", "--fmin", "2", "--fmax", "2"], "fmin must be below fmax"),
+    (["freq", "--fmin", "5", "--fmax", "1"], "fmax = 1.0: must be > fmin = 5 Hz"),
+    (["freq", "--fmin", "2", "--fmax", "2"], "fmax = 2.0: must be > fmin = 2 Hz"),
     (["freq", "--fmin", "-1"], ">= 0"),
     (["freq", "--points", "0"], "points"),
     (["freq", "--points", "-5"], "points"),

@@ -233,28 +233,30 @@ def test_input_validation():
     model = build_model("half")
     with pytest.raises(InputError, match="wheel 'FR'"):
         harmonic_response(model, [1.0], "FR")
-    with pytest.raises(InputError, match="shape"):
+    with pytest.raises(InputError, match=r"^wheel_amplitudes_m = <ndarray of shape \(3, 2\)>: "
+                                         r"must have shape \(2,\) or \(2, 2\) for the half model"):
         harmonic_response(model, [1.0, 2.0], np.ones((3, 2)))
-    with pytest.raises(InputError, match="finite"):
+    with pytest.raises(InputError, match=r"^amplitude of wheel F = \(nan\+0j\): must be a finite"):
         harmonic_response(model, [1.0], [np.nan, 0])
-    with pytest.raises(InputError, match="frequency_hz"):
+    with pytest.raises(InputError, match=r"^frequency_hz = \[-1.0\]: must be a non-empty 1-D array"):
         harmonic_response(model, [-1.0], "F")
-    with pytest.raises(InputError, match="frequency_hz"):
+    with pytest.raises(InputError, match=r"^frequency_hz = \[\]: must be"):
         harmonic_response(model, [], "F")
-    with pytest.raises(InputError, match="either wheel"):
+    with pytest.raises(InputError, match="^wheel = 'F': must be None when wheel_amplitudes_m is given"):
         power_transmissibility(model, [1.0, 2.0], wheel="F", wheel_amplitudes_m={"F": 1})
-    with pytest.raises(InputError, match="all amplitudes are zero"):
+    with pytest.raises(InputError, match=r"^wheel_amplitudes_m = \[0, 0\]: must not all be zero"):
         power_transmissibility(model, [1.0, 2.0], wheel_amplitudes_m=[0, 0])
 
 
 @pytest.mark.parametrize("args,match", [
-    ((5.0, 1.0, 10), "fmin must be below fmax"),
-    ((1.0, 1.0, 10), "fmin must be below fmax"),
-    ((-1.0, 1.0, 10), ">= 0"),
-    ((0.0, np.inf, 10), "finite"),
-    ((0.0, 1.0, 1), "points"),
-    ((0.0, 1.0, 0), "points"),
-    ((0.0, 1.0, 2.5), "points"),
+    ((5.0, 1.0, 10), r"^fmax = 1.0: must be > fmin = 5 Hz"),
+    ((1.0, 1.0, 10), r"^fmax = 1.0: must be > fmin = 1 Hz"),
+    ((-1.0, 1.0, 10), r"^fmin = -1.0: must be a finite number >= 0 Hz"),
+    ((0.0, np.inf, 10), r"^fmax = inf: must be a finite number"),
+    ((0.0, 1.0, 1), r"^points = 1: must be an integer from 2 to 10000000"),
+    ((0.0, 1.0, 0), r"^points = 0: must be an integer"),
+    ((0.0, 1.0, 2.5), r"^points = 2.5: must be an integer"),
+    ((0.0, 1.0, 10**8), r"^points = 100000000: must be an integer from 2 to 10000000"),
 ])
 def test_frequency_grid_validation(args, match):
     with pytest.raises(InputError, match=match):
@@ -412,7 +414,7 @@ def test_locate_peaks_parabola():
 def test_main_peak_needs_a_peak():
     result = power_transmissibility(build_model("quarter"), frequency_grid(0, 0.5, 11))
     assert result.peaks == ()
-    with pytest.raises(InputError, match="no power peak"):
+    with pytest.raises(InputError, match=r"^frequency grid = '0 to 0.5 Hz': must contain a power peak"):
         result.main_peak
 
 

@@ -164,11 +164,13 @@ def test_zero_speed_gives_zero_and_bad_arguments_raise(models):
         assert expected_power(model, CLASS_C, 0.0, n_tracks=2).total_w == 0.0
     q = models["quarter"]
     for bad in (-1.0, math.nan, math.inf):
-        with pytest.raises(InputError):
+        with pytest.raises(InputError, match=r"^speed_m_per_s = .*: must be a finite number >= 0 m/s$"):
             expected_power(q, CLASS_C, bad)
     for bad in (0, 3):
-        with pytest.raises(InputError):
+        with pytest.raises(InputError, match=f"^n_tracks = {bad}: must be 1 or 2$"):
             expected_power(q, CLASS_C, 10.0, n_tracks=bad)
+    with pytest.raises(InputError, match=r"^speed_m_per_s = 1e\+300: must keep the expected power .* finite"):
+        expected_power(q, CLASS_C, 1e300)
     # Power is positive and tends to zero with the speed.
     assert 0 < expected_power(q, CLASS_C, 1e-3).total_w < 1e-6 * expected_power(q, CLASS_C, 20.0).total_w
 

@@ -19,8 +19,9 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 from scipy.signal import find_peaks
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.model.assembly import SuspensionModel
+from regensus.model.energy import ExtendedLayout, dissipation_terms, harvested_power_terms, road_power_term
 
 __all__ = [
     "HarmonicResponse",
@@ -42,36 +43,55 @@ _DEFAULT_WHEEL = {"quarter": "Q", "half": "F", "full": "FR"}
 
 
 def default_excited_wheel(model: SuspensionModel) -> str:
-    """The wheel the paper excites: Q (quarter), F (half), FR (full)."""
+    """The wheel the paper excites: Q (quarter), F (half), FR (full).
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model (another model name gives its first corner).
+
+    Returns
+    -------
+    str
+        A corner name of `model`.
+    """
     return _DEFAULT_WHEEL.get(model.name, model.corner_names[0])
 
 
 def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = 25.0, points: int = 2501) -> np.ndarray:
     """A linear frequency grid [Hz], checked.
 
+    Parameters
+    ----------
+    fmin_hz : float
+        Lowest frequency [Hz], finite and >= 0; default 0.
+    fmax_hz : float
+        Highest frequency [Hz], finite and > `fmin_hz`; default 25.
+    points : int
+        Number of frequencies, 2 to :data:`MAX_FREQUENCY_POINTS`; default 2501.
+
+    Returns
+    -------
+    ndarray, shape (points,)
+
     Raises
     ------
     InputError
-        If the bounds are not finite, ``fmin_hz < 0``, ``fmin_hz >= fmax_hz`` or
-        ``points < 2``.
+        If a bound or `points` breaks its rule.
     """
-    if not (np.isfinite(fmin_hz) and np.isfinite(fmax_hz)):
-        raise InputError(f"fmin = {fmin_hz!r}, fmax = {fmax_hz!r}: frequencies must be finite")
-    if fmin_hz < 0:
-        raise InputError(f"fmin = {fmin_hz!r} Hz: must be >= 0")
-    if fmin_hz >= fmax_hz:
-        raise InputError(f"fmin = {fmin_hz!r} Hz, fmax = {fmax_hz!r} Hz: fmin must be below fmax")
-    if int(points) != points or points < 2:
-        raise InputError(f"points = {points!r}: must be an integer >= 2")
-    if points > MAX_FREQUENCY_POINTS:
-        raise InputError(f"points = {points!r}: at most {MAX_FREQUENCY_POINTS} frequencies")
-    return np.linspace(float(fmin_hz), float(fmax_hz), int(points))
+    fmin = checks.non_negative("fmin", fmin_hz, unit="Hz")
+    fmax = checks.finite("fmax", fmax_hz)
+    if fmin >= fmax:
+        raise checks.invalid("fmax", fmax, f"must be > fmin = {fmin:g} Hz")
+    n = checks.integer("points", points, minimum=2, maximum=MAX_FREQUENCY_POINTS)
+    return np.linspace(fmin, fmax, n)
 
 
 def _check_frequencies(frequency_hz) -> np.ndarray:
     f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
     if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
-        raise InputError("frequency_hz: must be a non-empty 1-D array of finite values >= 0")
+        raise checks.invalid("frequency_hz", frequency_hz,
+                             "must be a non-empty 1-D array of finite frequencies >= 0 Hz")
     return f
 
 
@@ -103,10 +123,13 @@ def _wheel_inputs(model: SuspensionModel, nf: int, wheel_amplitudes_m) -> np.nda
     if Y.shape == (nc,):
         Y = np.broadcast_to(Y, (nf, nc))
     if Y.shape != (nf, nc):
-        raise InputError(f"wheel inputs of shape {Y.shape}: the {model.name} model needs "
-                         f"{nc} complex amplitudes per frequency ({', '.join(model.corner_names)})")
+        raise checks.invalid("wheel_amplitudes_m", Y,
+                             f"must have shape ({nc},) or ({nf}, {nc}) for the {model.name} model: "
+                             f"one complex amplitude per wheel ({', '.join(model.corner_names)})")
     if not np.all(np.isfinite(Y)):
-        raise InputError("wheel inputs: amplitudes must be finite")
+        k, j = (int(i) for i in np.argwhere(~np.isfinite(Y))[0])
+        raise checks.invalid(f"amplitude of wheel {model.corner_names[j]}", complex(Y[k, j]),
+                             "must be a finite complex number [m]")
     return Y
 
 
@@ -117,6 +140,15 @@ class PowerBalance:
     ``road_input_w`` equals the sum of the other terms up to rounding: what the road puts in
     through the tyres is dissipated in the tyre dampers, shock dampers, loss dampers and
     coils, or harvested in the loads.
+
+    Attributes
+    ----------
+    road_input_w : ndarray
+        Power the road puts in through the tyres.
+    tyre_damping_w, shock_damping_w, loss_damping_w, coil_resistance_w : ndarray
+        Power dissipated in the tyre dampers, shock dampers, loss dampers and coils.
+    harvested_w : ndarray
+        Power harvested in the loads of all RSAs.
     """
 
     road_input_w: np.ndarray
@@ -128,6 +160,7 @@ class PowerBalance:
 
     @property
     def dissipated_w(self) -> np.ndarray:
+        """Sum of the four dissipation terms [W]."""
         return self.tyre_damping_w + self.shock_damping_w + self.loss_damping_w + self.coil_resistance_w
 
     @property
@@ -145,7 +178,9 @@ class HarmonicResponse:
     Attributes
     ----------
     model : SuspensionModel
+        The model.
     frequency_hz : ndarray, shape (nf,)
+        Excitation frequencies [Hz].
     road_m : ndarray, complex, shape (nf, n_corners)
         Road displacement amplitude under each wheel.
     displacement : ndarray, complex, shape (nf, n_dofs)
@@ -162,14 +197,17 @@ class HarmonicResponse:
 
     @property
     def omega(self) -> np.ndarray:
+        """Angular frequencies [rad/s]."""
         return 2 * np.pi * self.frequency_hz
 
     @property
     def stroke_m(self) -> np.ndarray:
+        """Complex stroke amplitude of each RSA [m], shape (nf, n_corners)."""
         return self.displacement @ self.model.stroke_matrix.T
 
     @property
     def stroke_rate_m_per_s(self) -> np.ndarray:
+        """Complex stroke rate amplitude of each RSA [m/s], shape (nf, n_corners)."""
         return 1j * self.omega[:, None] * self.stroke_m
 
     @property
@@ -177,23 +215,48 @@ class HarmonicResponse:
         """Mean harvested power of each RSA, R_e |I|^2 / 2 [W], shape (nf, n_corners)."""
         return 0.5 * self.model.harvester.load_resistance_ohm * np.abs(self.current_a) ** 2
 
-    def power_balance(self) -> PowerBalance:
-        """Mean power account over one period (see :class:`PowerBalance`)."""
-        m = self.model
+    def extended_amplitudes(self) -> np.ndarray:
+        """Complex amplitudes of the extended vector ``w = [q; q'; I; y; y'; y'_t; y''_t]``.
+
+        The layout of :class:`regensus.model.energy.ExtendedLayout`, with the rate input
+        ``y' = i w y`` and the time derivatives ``i w`` times the inputs.
+
+        Returns
+        -------
+        ndarray, complex, shape (nf, n_states + 4 n_corners)
+        """
+        at = ExtendedLayout(self.model)
         jw = 1j * self.omega[:, None]
-        wheel = self.displacement @ m.wheel_matrix.T
-        deflection = self.road_m - wheel
-        tyre_force = m.tyre_stiffness * deflection + m.tyre_damping * jw * deflection
-        road_rate = jw * self.road_m
-        stroke_rate2 = np.abs(self.stroke_rate_m_per_s) ** 2
-        current2 = np.abs(self.current_a) ** 2
+        W = np.zeros((self.frequency_hz.size, at.size), dtype=complex)
+        W[:, at.q] = self.displacement
+        W[:, at.q_rate] = jw * self.displacement
+        W[:, at.current] = self.current_a
+        W[:, at.road] = self.road_m
+        W[:, at.road_rate] = jw * self.road_m
+        W[:, at.road_slope] = jw * self.road_m
+        W[:, at.road_rate_slope] = jw * jw * self.road_m
+        return W
+
+    def power_balance(self) -> PowerBalance:
+        """Mean power account over one period (see :class:`PowerBalance`).
+
+        Each term is the model's own power (:mod:`regensus.model.energy`), the same
+        definition the time-domain energy account integrates, averaged over a period.
+
+        Returns
+        -------
+        PowerBalance
+        """
+        W = self.extended_amplitudes()
+        dissipation = dissipation_terms(self.model)
+        harvested = harvested_power_terms(self.model).values()
         return PowerBalance(
-            road_input_w=0.5 * np.real(tyre_force * np.conj(road_rate)).sum(axis=1),
-            tyre_damping_w=0.5 * (m.tyre_damping * np.abs(jw * deflection) ** 2).sum(axis=1),
-            shock_damping_w=0.5 * (m.shock_damping * stroke_rate2).sum(axis=1),
-            loss_damping_w=0.5 * (m.loss_damping * stroke_rate2).sum(axis=1),
-            coil_resistance_w=0.5 * m.harvester.coil_resistance_ohm * current2.sum(axis=1),
-            harvested_w=0.5 * m.harvester.load_resistance_ohm * current2.sum(axis=1),
+            road_input_w=road_power_term(self.model).harmonic_mean(W),
+            tyre_damping_w=dissipation["tyre_damping"].harmonic_mean(W),
+            shock_damping_w=dissipation["shock_damping"].harmonic_mean(W),
+            loss_damping_w=dissipation["loss_damping"].harmonic_mean(W),
+            coil_resistance_w=dissipation["coil_resistance"].harmonic_mean(W),
+            harvested_w=sum(term.harmonic_mean(W) for term in harvested),
         )
 
 
@@ -203,12 +266,17 @@ def harmonic_response(model: SuspensionModel, frequency_hz, wheel_amplitudes_m) 
     Parameters
     ----------
     model : SuspensionModel
+        The model.
     frequency_hz : array_like
         Excitation frequencies [Hz], >= 0.
     wheel_amplitudes_m : str, dict, or array_like
         A wheel name (unit amplitude under it, the other wheels on a flat road), a dict of
         wheel name to complex amplitude [m], or complex amplitudes per wheel, shape
         (n_corners,) or (nf, n_corners).
+
+    Returns
+    -------
+    HarmonicResponse
     """
     f = _check_frequencies(frequency_hz)
     omega = 2 * np.pi * f
@@ -225,6 +293,17 @@ def current_transfer(model: SuspensionModel, frequency_hz) -> np.ndarray:
     """Coil current per unit road displacement, H[f, rsa, wheel] [A/m] (complex).
 
     The road rate input of the tyre damper is i w times the displacement.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model.
+    frequency_hz : array_like
+        Frequencies [Hz], >= 0.
+
+    Returns
+    -------
+    ndarray, complex, shape (nf, n_corners, n_corners)
     """
     f = _check_frequencies(frequency_hz)
     omega = 2 * np.pi * f
@@ -237,7 +316,15 @@ def current_transfer(model: SuspensionModel, frequency_hz) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Peak:
-    """A local maximum of the total power transmissibility."""
+    """A local maximum of the total power transmissibility.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Where it is [Hz].
+    total_w_per_m2 : float
+        Its height [W/m^2].
+    """
 
     frequency_hz: float
     total_w_per_m2: float
@@ -270,8 +357,10 @@ class PowerTransmissibility:
 
     @property
     def main_peak(self) -> Peak:
+        """The highest peak; an :class:`~regensus.errors.InputError` when there is none."""
         if not self.peaks:
-            raise InputError("no power peak inside the frequency grid; widen fmin/fmax")
+            grid = f"{self.frequency_hz[0]:g} to {self.frequency_hz[-1]:g} Hz"
+            raise checks.invalid("frequency grid", grid, "must contain a power peak (widen fmin/fmax)")
         return self.peaks[0]
 
 
@@ -287,15 +376,29 @@ def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None) ->
 
     With `evaluate` (a function of frequency), each grid maximum is refined by a bounded
     scalar search between its neighbours; without it, by a parabola through three points.
+
+    Parameters
+    ----------
+    frequency_hz : array_like, shape (nf,)
+        Increasing frequencies [Hz].
+    values : array_like, shape (nf,)
+        The curve at those frequencies.
+    evaluate : callable, optional
+        ``evaluate(f_hz) -> float``, the curve anywhere; default None (parabola).
+
+    Returns
+    -------
+    tuple of Peak
     """
     f = np.asarray(frequency_hz, dtype=float)
     v = np.asarray(values, dtype=float)
     indices, _ = find_peaks(v)
+    objective = (lambda x: -evaluate(x)) if evaluate is not None else None
     peaks = []
     for k in indices:
         lo, hi = f[k - 1], f[k + 1]
-        if evaluate is not None:
-            found = minimize_scalar(lambda x: -evaluate(x), bounds=(lo, hi), method="bounded",
+        if objective is not None:
+            found = minimize_scalar(objective, bounds=(lo, hi), method="bounded",
                                     options={"xatol": 1e-6 * max(1.0, hi)})
             fk, vk = float(found.x), -float(found.fun)
             if vk < v[k]:
@@ -335,12 +438,13 @@ def power_transmissibility(model: SuspensionModel, frequency_hz=None, wheel: str
         excitation = model.corners[model.corner_index(name)].name
     else:
         if wheel is not None:
-            raise InputError("give either wheel or wheel_amplitudes_m, not both")
+            raise checks.invalid("wheel", wheel, "must be None when wheel_amplitudes_m is given "
+                                                 "(give one of them)")
         Y = _wheel_inputs(model, 1, wheel_amplitudes_m)[0]
         excitation = "custom"
     reference = float(np.max(np.abs(Y)) ** 2)
     if reference == 0:
-        raise InputError("wheel inputs: all amplitudes are zero")
+        raise checks.invalid("wheel_amplitudes_m", wheel_amplitudes_m, "must not all be zero")
     response = harmonic_response(model, f, Y)
     per_rsa = response.mean_harvested_power_w / reference
     total = per_rsa.sum(axis=1)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import simpson
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.solvers.frequency import current_transfer
 from regensus.model.assembly import SuspensionModel
 from regensus.excitation.iso8608 import RoadSpectrum, isotropic_coherency
@@ -36,7 +36,9 @@ class ExpectedPower:
     Attributes
     ----------
     model_name : str
+        The model.
     speed_m_per_s : float
+        The speed [m/s].
     per_rsa_w : dict of str to float
         Mean harvested power of each RSA [W].
     total_w : float
@@ -62,23 +64,26 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     Parameters
     ----------
     model : SuspensionModel
+        The model.
     spectrum : RoadSpectrum
         The road's displacement PSD and band.
     speed_m_per_s : float
-        Constant speed, >= 0 (0 gives no power).
+        Constant speed [m/s], >= 0 (0 gives no power).
     n_tracks : {1, 2}
-        1: left and right tracks identical (the paper); 2: correlated by the isotropic
-        coherency over `track_width_m`.
+        1 (default): left and right tracks identical (the paper); 2: correlated by the
+        isotropic coherency over `track_width_m`.
     track_width_m : float, optional
-        Separation of the tracks; default the vehicle's track width.
+        Separation of the tracks [m]; default the vehicle's track width.
     points : int
-        Integration points over the band (log-spaced, Simpson's rule).
+        Integration points over the band (log-spaced, Simpson's rule); default 4001.
+
+    Returns
+    -------
+    ExpectedPower
     """
-    v = float(speed_m_per_s)
-    if not np.isfinite(v) or v < 0:
-        raise InputError(f"speed = {speed_m_per_s!r} m/s: must be finite and >= 0")
+    v = checks.non_negative("speed_m_per_s", speed_m_per_s, unit="m/s")
     if n_tracks not in (1, 2):
-        raise InputError(f"n_tracks = {n_tracks!r}: must be 1 or 2")
+        raise checks.invalid("n_tracks", n_tracks, "must be 1 or 2")
     names = model.corner_names
     if v == 0:
         return ExpectedPower(model.name, 0.0, {c: 0.0 for c in names}, 0.0)
@@ -86,9 +91,10 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked below
         per_rsa = _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m)
     if not np.all(np.isfinite(per_rsa)):
-        raise InputError(f"expected power at {v:g} m/s over {spectrum.n_min_cycles_per_m:g} to "
-                         f"{spectrum.n_max_cycles_per_m:g} cycle/m is not finite: speed or band "
-                         f"out of range")
+        raise checks.invalid("speed_m_per_s", v,
+                             f"must keep the expected power over {spectrum.n_min_cycles_per_m:g} to "
+                             f"{spectrum.n_max_cycles_per_m:g} cycle/m finite (it is not finite: "
+                             f"speed or band out of range)")
     return ExpectedPower(model.name, v, {c: float(p) for c, p in zip(names, per_rsa)},
                          float(per_rsa.sum()))
 
@@ -115,6 +121,24 @@ def _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m) -> np.ndar
 
 def expected_total_power_vs_speed(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m_per_s,
                                   n_tracks: int = 1, points: int = 2001) -> np.ndarray:
-    """Expected total harvested power [W] at each of several constant speeds."""
+    """Expected total harvested power [W] at each of several constant speeds.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model.
+    spectrum : RoadSpectrum
+        The road's displacement PSD and band.
+    speeds_m_per_s : array_like
+        Constant speeds [m/s], >= 0.
+    n_tracks : {1, 2}
+        As in :func:`expected_power`; default 1.
+    points : int
+        Integration points over the band; default 2001.
+
+    Returns
+    -------
+    ndarray, shape (n_speeds,)
+    """
     return np.array([expected_power(model, spectrum, float(v), n_tracks, points=points).total_w
                      for v in np.atleast_1d(speeds_m_per_s)])

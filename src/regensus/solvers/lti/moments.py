@@ -86,12 +86,33 @@ class IntervalIntegrals:
     _discrete: DiscreteFOH = field(repr=False)
 
     def integral(self, Q: Any) -> float:
-        """Exact ``int w^T Q w dt`` over the interval for any symmetric ``Q``."""
+        """Exact ``int w^T Q w dt`` over the interval for any symmetric ``Q``.
+
+        Parameters
+        ----------
+        Q : array_like, shape (n + 2m, n + 2m)
+            Symmetric weight on ``w = [x; u; d]``.
+
+        Returns
+        -------
+        float
+            In the form's units times s.
+        """
         G = self._discrete.step_quadratic_matrix(Q)
         return float(np.sum(G * self.sample_moment))
 
     def mean(self, Q: Any) -> float:
-        """Time mean of ``w^T Q w`` over the interval."""
+        """Time mean of ``w^T Q w`` over the interval.
+
+        Parameters
+        ----------
+        Q : array_like, shape (n + 2m, n + 2m)
+            Symmetric weight on ``w = [x; u; d]``.
+
+        Returns
+        -------
+        float
+        """
         return self.integral(Q) / self.duration_s
 
     def second_moment(self) -> np.ndarray:

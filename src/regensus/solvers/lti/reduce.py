@@ -24,6 +24,18 @@ def reachable_basis(A: Any, B: Any, rtol: float = 1e-7, cluster_rtol: float = 1e
     cluster's input coupling) are kept. A direction counts as reached when its coupling,
     scaled by the eigenvectors' length, exceeds `rtol` times the largest.
 
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        State matrix, 1/s.
+    B : array_like, shape (n, m)
+        Input matrix.
+    rtol : float, optional
+        Relative coupling below which a direction counts as unreached, and relative
+        tolerance of the invariance check; default 1e-7.
+    cluster_rtol : float, optional
+        Relative distance below which eigenvalues are taken together; default 1e-3.
+
     Returns
     -------
     ndarray (n, r) or None
