@@ -138,6 +138,63 @@ class ExtendedLayout:
         np.add.at(v, indices, values)
         return v
 
+    def unit(self, index: int) -> np.ndarray:
+        """The row picking one entry of ``w``.
+
+        Parameters
+        ----------
+        index : int
+            Position in ``w`` (e.g. ``current[i]``).
+
+        Returns
+        -------
+        ndarray, shape (size,)
+        """
+        return self.row([index], [1.0])
+
+    def stroke_rate(self, corner: int) -> np.ndarray:
+        """Row of the stroke rate ``S_i q'`` of a corner [m/s].
+
+        Parameters
+        ----------
+        corner : int
+            Corner index.
+
+        Returns
+        -------
+        ndarray, shape (size,)
+        """
+        return self.row(self.q_rate, self.model.stroke_matrix[corner])
+
+    def tyre_deflection(self, corner: int) -> np.ndarray:
+        """Row of the tyre deflection ``y_i - E_i q`` of a corner [m].
+
+        Parameters
+        ----------
+        corner : int
+            Corner index.
+
+        Returns
+        -------
+        ndarray, shape (size,)
+        """
+        return self.row(np.r_[self.road[corner], self.q], np.r_[1.0, -self.model.wheel_matrix[corner]])
+
+    def tyre_deflection_rate(self, corner: int) -> np.ndarray:
+        """Row of ``y'_i - E_i q'``, the rate input minus the wheel rate of a corner [m/s].
+
+        Parameters
+        ----------
+        corner : int
+            Corner index.
+
+        Returns
+        -------
+        ndarray, shape (size,)
+        """
+        return self.row(np.r_[self.road_rate[corner], self.q_rate],
+                        np.r_[1.0, -self.model.wheel_matrix[corner]])
+
 
 @dataclass(frozen=True)
 class PowerTerm:
@@ -216,12 +273,10 @@ def dissipation_terms(model: SuspensionModel) -> dict[str, PowerTerm]:
         the corners [W].
     """
     at = ExtendedLayout(model)
-    S, E = model.stroke_matrix, model.wheel_matrix
     nc = model.n_corners
-    stroke_rate = [at.row(at.q_rate, S[i]) for i in range(nc)]
-    relative_rate = [at.row(np.r_[at.road_rate[i], at.q_rate], np.r_[1.0, -E[i]])  # y' - w'
-                     for i in range(nc)]
-    current = [at.row([at.current[i]], [1.0]) for i in range(nc)]
+    stroke_rate = [at.stroke_rate(i) for i in range(nc)]
+    relative_rate = [at.tyre_deflection_rate(i) for i in range(nc)]
+    current = [at.unit(at.current[i]) for i in range(nc)]
     coil = np.full(nc, model.harvester.coil_resistance_ohm)
     return {
         "tyre_damping": _dissipation("tyre_damping", model.tyre_damping, relative_rate),
@@ -246,7 +301,7 @@ def harvested_power_terms(model: SuspensionModel) -> dict[str, PowerTerm]:
     """
     at = ExtendedLayout(model)
     load = model.harvester.load_resistance_ohm
-    return {c: _dissipation(f"harvested_{c}", [load], [at.row([at.current[i]], [1.0])])
+    return {c: _dissipation(f"harvested_{c}", [load], [at.unit(at.current[i])])
             for i, c in enumerate(model.corner_names)}
 
 
@@ -268,14 +323,12 @@ def road_power_term(model: SuspensionModel) -> PowerTerm:
         Named ``road_work``.
     """
     at = ExtendedLayout(model)
-    E = model.wheel_matrix
     coefficients, left, right = [], [], []
     for i in range(model.n_corners):
         # Per corner the spring part, then the damper part (the order of the sums of form()).
         coefficients += [model.tyre_stiffness[i], model.tyre_damping[i]]
-        left += [at.row(np.r_[at.road[i], at.q], np.r_[1.0, -E[i]]),           # y - w
-                 at.row(np.r_[at.road_rate[i], at.q_rate], np.r_[1.0, -E[i]])]  # y' - w'
-        right += [at.row([at.road_slope[i]], [1.0]), at.row([at.road_rate[i]], [1.0])]
+        left += [at.tyre_deflection(i), at.tyre_deflection_rate(i)]
+        right += [at.unit(at.road_slope[i]), at.unit(at.road_rate[i])]
     return PowerTerm("road_work", np.array(coefficients), np.array(left), np.array(right))
 
 
@@ -310,11 +363,11 @@ def potential_energy_form(model: SuspensionModel) -> np.ndarray:
     ndarray, shape (size, size)
     """
     at = ExtendedLayout(model)
-    S, E = model.stroke_matrix, model.wheel_matrix
+    S = model.stroke_matrix
     Q = np.zeros((at.size, at.size))
     Q[np.ix_(at.q, at.q)] += 0.5 * S.T @ (model.suspension_stiffness[:, None] * S)
     for i in range(model.n_corners):
-        deflection = at.row(np.r_[at.road[i], at.q], np.r_[1.0, -E[i]])  # y - w
+        deflection = at.tyre_deflection(i)
         Q += 0.5 * model.tyre_stiffness[i] * _symmetric_outer(deflection, deflection)
     return Q
 
