@@ -7,7 +7,7 @@ Run as a plain script::
 
 In one process it times
 
-* regensus' study (:func:`regensus.studies.cycle.run_cycle_study`): one simulation
+* regensus' study (:func:`regensus.studies.cycle.cycle_study`): one simulation
   per realization, cycle and model at the reference class (the other classes follow by
   the exact Gd(n0) scaling of a linear model), interpolation weights computed once per
   cycle, exact discretizations cached, identical left/right inputs reduced to the
@@ -33,8 +33,9 @@ from regensus.model.assembly import build_model
 from regensus.studies.montecarlo import realization_seeds
 from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.excitation.profiles import generate_road
-from regensus.studies.cycle import PAPER_CLASSES, PAPER_CYCLES, run_cycle_study
+from regensus.studies.cycle import PAPER_CLASSES, PAPER_CYCLES, cycle_study
 from regensus.solvers.timedomain import TimeDomainSimulator
+from regensus.studies.specs import MonteCarloSpec
 from regensus.excitation.wheel_inputs import wheel_inputs
 
 MODELS = ("quarter", "half", "full")
@@ -68,7 +69,8 @@ def main(argv=None) -> int:
 
     cycles = [load_cycle(name) for name in PAPER_CYCLES]
     t0 = time.perf_counter()
-    study = run_cycle_study(realizations=args.realizations, seed=args.seed, workers=args.workers)
+    study = cycle_study(monte_carlo=MonteCarloSpec(args.realizations, args.seed,
+                                                 workers=args.workers))
     ours_s = time.perf_counter() - t0
 
     k = args.baseline_realizations

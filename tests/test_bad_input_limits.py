@@ -47,7 +47,7 @@ def test_parameter_file_with_byte_order_mark_is_read(capsys, tmp_path):
     (("road", "--model", "quarter", "--speed", "1e300"), "not finite"),
     (("freq", "--model", "full", "--points", "3", "--cog", "a", "--set",
       "vehicle.cog_to_front_axle_m=1.0"), "--cog"),
-    (("cycle", "--cycle", ""), "cycle ''"),
+    (("cycle", "--cycle", ""), "cycle = ''"),
     (("figure", "14", "--out", ""), "--out"),
 ])
 def test_out_of_range_requests(capsys, args, fragment):

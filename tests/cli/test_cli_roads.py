@@ -15,7 +15,8 @@ from regensus.cli import main
 from regensus.model.assembly import build_model
 from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.solvers.stochastic import expected_power
-from regensus.studies.cycle import run_cycle_study
+from regensus.studies.cycle import cycle_study
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 from cli_helpers import PNG_MAGIC, run, run_json
 
@@ -139,8 +140,8 @@ def test_cycle_json(capsys, cycle_csv, slow_clock):
     assert data["cycle"] == "short" and data["road_class"] == "A"
     assert data["realizations"] == 3 and data["seed"] == 1 and data["confidence"] == 0.99
     assert data["duration_s"] == 28.0 and data["moving_time_s"] == 25.0
-    study = run_cycle_study(cycles=[cycle_csv], road_classes=("A",), realizations=3, seed=1,
-                            confidence=0.99, workers=1)
+    study = cycle_study(RoadSpec("A"), DriveSpec(cycle=cycle_csv),
+                        MonteCarloSpec(3, 1, 0.99, workers=1))
     for name in MODELS:
         entry = data[name]
         for key in ("mean_total_power_w", "ci_low_w", "ci_high_w", "confidence", "realizations_w",
@@ -296,3 +297,45 @@ def test_out_is_an_existing_file(capsys, tmp_path, args):
 def test_road_rejects_bad_confidence_without_realizations(capsys):
     assert_one_error_line(capsys, "road", "--model", "quarter", "--confidence", "1.5",
                           contains="confidence")
+
+
+# --------------------------------------------------------------------------------------------
+# Same seeds, same numbers as before the study specifications
+# --------------------------------------------------------------------------------------------
+
+
+def test_road_json_numbers_unchanged(capsys):
+    """Printed by the command before the study specifications, with the same options."""
+    data = run_json(capsys, "road", "--model", "quarter", "--road-class", "B", "--speed", "12",
+                    "--realizations", "3", "--seed", "9", "--duration", "5", "--step", "5e-4",
+                    "--tracks", "2")
+    assert data == {
+        "road_class": "B", "speed_m_per_s": 12.0, "tracks": 2,
+        "quarter": {"expected_total_power_w": 0.04539424407742414,
+                    "expected_power_per_rsa_w": {"Q": 0.04539424407742414}, "vehicle_scale": 4,
+                    "mean_total_power_w": 0.05590519326583587,
+                    "ci_low_w": 0.042266556273258024, "ci_high_w": 0.06954383025841372,
+                    "confidence": 0.99,
+                    "realizations_w": [0.056558722641218216, 0.05789032885075227,
+                                       0.05326652830553713]},
+        "realizations": 3, "seed": 9, "duration_s": 5.0, "transient_s": 19.18833390019726}
+
+
+def test_cycle_json_numbers_unchanged(capsys, cycle_csv):
+    """Printed by the command before the study specifications, with the same options."""
+    data = run_json(capsys, "cycle", "--model", "quarter", "--cycle", cycle_csv, "--road-class",
+                    "b", "--tracks", "2", "--realizations", "3", "--seed", "8")
+    assert {k: v for k, v in data.items() if k != "quarter"} == {
+        "cycle": "short", "road_class": "B", "realizations": 3, "seed": 8, "confidence": 0.99,
+        "tracks": 2, "step_s": 0.00125, "duration_s": 28.0, "moving_time_s": 25.0,
+        "distance_m": 172.0}
+    assert data["quarter"] == {
+        "vehicle_scale": 4, "confidence": 0.99, "realizations": 3,
+        "mean_total_power_w": 0.02228228029366018, "ci_low_w": 0.014983034201910467,
+        "ci_high_w": 0.029581526385409895,
+        "realizations_w": [0.021765933058076874, 0.021347680580115182, 0.023733227242788483],
+        "mean_moving_power_w": 0.024945394669339958, "ci_moving_low_w": 0.016751116749090175,
+        "ci_moving_high_w": 0.03313967258958974,
+        "realizations_moving_w": [0.02436374477764696, 0.02389783550302462, 0.026574603727348295],
+        "expected_total_power_w": 0.022572206683405437,
+        "expected_moving_power_w": 0.02528087148541409}

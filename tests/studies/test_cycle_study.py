@@ -19,7 +19,8 @@ from regensus.parameters import ParameterSet
 from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_power
-from regensus.studies.cycle import quasi_stationary_power_w, run_cycle_study
+from regensus.studies.cycle import cycle_study, quasi_stationary_power_w
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import wheel_inputs
 
@@ -49,16 +50,15 @@ def stop_go_csv(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def stop_go(stop_go_csv):
-    return run_cycle_study(cycles=[stop_go_csv], road_classes=("A", "E"), realizations=N, seed=SEED,
-                           confidence=0.99, workers=1)
+    return cycle_study([RoadSpec("A"), RoadSpec("E")], DriveSpec(cycle=stop_go_csv),
+                       MonteCarloSpec(N, SEED, 0.99, workers=1))
 
 
 @pytest.fixture(scope="module")
 def constant_speed():
     # 300 s at 20 m/s: long enough that the start transient is a small part of the mean.
     cycle = DrivingCycle("const20", [0.0, 300.0], [20.0, 20.0])
-    return run_cycle_study(cycles=[cycle], road_classes=("C",), realizations=4, seed=2,
-                           confidence=0.99, workers=2)
+    return cycle_study(RoadSpec("C"), DriveSpec(cycle=cycle), MonteCarloSpec(4, 2, 0.99, workers=2))
 
 
 # --------------------------------------------------------------------------------------------
@@ -158,8 +158,8 @@ def test_realization_reproduced_independently(stop_go, stop_go_csv, model_name, 
 def test_no_energy_harvested_while_standing_still_at_the_start():
     # Only one stop, at the start: its energy is the total minus the moving-time energy.
     cycle = DrivingCycle("start_stop", [0.0, 3.0, 7.0, 30.0], [0.0, 0.0, 12.0, 12.0])
-    study = run_cycle_study(models=("quarter",), cycles=[cycle], road_classes=("C",),
-                            realizations=3, seed=1, workers=1)
+    study = cycle_study(RoadSpec("C"), DriveSpec(cycle=cycle), MonteCarloSpec(3, 1, workers=1),
+                        models=("quarter",))
     case = study[("C", "start_stop", "quarter")]
     total_j = case.realizations_w * cycle.duration_s
     stop_j = total_j - case.realizations_moving_w * cycle.moving_time_s
@@ -240,7 +240,7 @@ def test_constant_speed_cycle_monte_carlo_agrees_with_expected_power(constant_sp
 
 
 def test_nedc_smoke():
-    study = run_cycle_study(cycles=["NEDC"], road_classes=("C",), realizations=N, seed=1, workers=2)
+    study = cycle_study(RoadSpec("C"), DriveSpec(cycle="NEDC"), MonteCarloSpec(N, 1, workers=2))
     cycle = study.cycles["NEDC"]
     assert cycle.duration_s == 1180.0
     for model_name in MODELS:
@@ -262,30 +262,50 @@ def test_nedc_smoke():
 
 
 def test_same_seed_same_numbers_on_one_or_two_workers(stop_go, stop_go_csv):
-    again = run_cycle_study(cycles=[stop_go_csv], road_classes=("A", "E"), realizations=N,
-                            seed=SEED, confidence=0.99, workers=2)
+    again = cycle_study([RoadSpec("A"), RoadSpec("E")], DriveSpec(cycle=stop_go_csv),
+                        MonteCarloSpec(N, SEED, 0.99, workers=2))
     for key, case in stop_go.cases.items():
         assert np.array_equal(again[key].realizations_w, case.realizations_w), key
         assert np.array_equal(again[key].realizations_moving_w, case.realizations_moving_w), key
-    other = run_cycle_study(models=("quarter",), cycles=[stop_go_csv], road_classes=("A",),
-                            realizations=N, seed=SEED + 1, workers=2)
+    other = cycle_study(RoadSpec("A"), DriveSpec(cycle=stop_go_csv),
+                        MonteCarloSpec(N, SEED + 1, workers=2), models=("quarter",))
     assert not np.any(other[("A", "stopgo", "quarter")].realizations_w
                       == stop_go[("A", "stopgo", "quarter")].realizations_w)
 
 
-@pytest.mark.parametrize("bad", [
-    dict(realizations=1), dict(realizations=0), dict(realizations=-4), dict(confidence=1.0),
-    dict(confidence=0.0), dict(confidence=1.5), dict(road_classes=("Z",)), dict(road_classes=()),
-    dict(n_tracks=3), dict(step_s=0.0), dict(step_s=math.nan), dict(spacing_m=0.5),
-    dict(models=()), dict(cycles=()), dict(cycles=("NOSUCH",)),
+@pytest.mark.parametrize("make", [
+    lambda csv: MonteCarloSpec(realizations=1), lambda csv: MonteCarloSpec(realizations=0),
+    lambda csv: MonteCarloSpec(realizations=-4), lambda csv: MonteCarloSpec(confidence=1.0),
+    lambda csv: MonteCarloSpec(confidence=0.0), lambda csv: MonteCarloSpec(confidence=1.5),
+    lambda csv: RoadSpec("Z"), lambda csv: RoadSpec(tracks=3), lambda csv: RoadSpec(spacing_m=0.5),
+    lambda csv: DriveSpec(cycle=csv, step_s=0.0), lambda csv: DriveSpec(cycle=csv, step_s=math.nan),
+    lambda csv: DriveSpec(cycle="NOSUCH"),
+    lambda csv: cycle_study((), DriveSpec(cycle=csv), MonteCarloSpec(2)),
+    lambda csv: cycle_study(RoadSpec("A"), (), MonteCarloSpec(2)),
+    lambda csv: cycle_study(RoadSpec("A"), DriveSpec(cycle=csv), MonteCarloSpec(2), models=()),
 ])
-def test_bad_arguments_raise(stop_go_csv, bad):
-    kw = dict(models=("quarter",), cycles=[stop_go_csv], road_classes=("A",), realizations=2,
-              workers=1)
+def test_bad_arguments_raise(stop_go_csv, make):
     with pytest.raises(RegensusError):
-        run_cycle_study(**{**kw, **bad})
+        make(stop_go_csv)
 
 
-def test_unknown_class_lists_the_valid_ones(stop_go_csv):
-    with pytest.raises(InputError, match="A, B, C, D, E, F, G, H"):
-        run_cycle_study(models=("quarter",), cycles=[stop_go_csv], road_classes=("Q",), realizations=2)
+@pytest.mark.parametrize("roads, drives, fragment", [
+    ((RoadSpec("A"), RoadSpec("E", tracks=2)), None, r"roads\[1\] = .*must differ from roads\[0\] "
+                                                     r"only in road_class"),
+    ((RoadSpec("A"),), (DriveSpec(speed_m_per_s=10.0),), r"drives\[0\] = .*must be a cycle"),
+    ((RoadSpec("A"),), (DriveSpec(cycle="NEDC"), DriveSpec(cycle="HWFET", step_s=1e-3)),
+     r"drives\[1\]\.step_s = 0\.001: must equal drives\[0\]\.step_s = None"),
+    ((RoadSpec("A"),), (DriveSpec(cycle="NEDC"), DriveSpec(cycle="nedc")),
+     r"drives\[1\] = 'NEDC': must be a cycle not driven yet"),
+    (("A",), None, r"roads\[0\] = 'A': must be a RoadSpec"),
+])
+def test_roads_and_drives_that_cannot_share_realizations(stop_go_csv, roads, drives, fragment):
+    drives = drives if drives is not None else (DriveSpec(cycle=stop_go_csv),)
+    with pytest.raises(InputError, match=fragment) as info:
+        cycle_study(roads, drives, MonteCarloSpec(2, workers=1), models=("quarter",))
+    assert "\n" not in str(info.value)
+
+
+def test_unknown_class_lists_the_valid_ones():
+    with pytest.raises(InputError, match="road_class = 'Q': must be one of A, B, C, D, E, F, G, H"):
+        RoadSpec("Q")

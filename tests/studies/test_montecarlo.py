@@ -1,5 +1,5 @@
 """Tests of regensus.studies.montecarlo (seeds, workers, Student-t intervals) and of the Monte Carlo
-check of the expected power in regensus.studies.road."""
+check of the expected power in regensus.studies.road (road_study)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,8 @@ from regensus.studies.montecarlo import (
     realization_seeds,
     run_realizations,
 )
-from regensus.studies.road import constant_speed_road_study
+from regensus.studies.road import road_study
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 # --------------------------------------------------------------------------------------------
 # confidence_interval
@@ -121,18 +122,22 @@ def test_run_realizations_is_ordered_and_independent_of_workers():
 
 N = 24
 CASES = {
-    "C at 20 m/s": dict(models=("quarter", "half", "full"), road_class="C", speed_m_per_s=20.0),
-    "A at 5 m/s": dict(models=("quarter",), road_class="A", speed_m_per_s=5.0),
-    "E at 30 m/s, two tracks": dict(models=("quarter", "full"), road_class="E", speed_m_per_s=30.0,
-                                    n_tracks=2),
+    "C at 20 m/s": (("quarter", "half", "full"), RoadSpec("C"), 20.0),
+    "A at 5 m/s": (("quarter",), RoadSpec("A"), 5.0),
+    "E at 30 m/s, two tracks": (("quarter", "full"), RoadSpec("E", tracks=2), 30.0),
 }
+
+
+def monte_carlo_road(models, road, speed_m_per_s, realizations, seed, duration_s, workers=None):
+    """The road study with a Monte Carlo run at 99 % confidence."""
+    return road_study(road, DriveSpec(speed_m_per_s=speed_m_per_s, duration_s=duration_s),
+                      MonteCarloSpec(realizations, seed, 0.99, workers), models=models)
 
 
 @pytest.fixture(scope="module")
 def studies():
-    return {key: constant_speed_road_study(realizations=N, seed=2024, duration_s=20.0,
-                                           confidence=0.99, workers=2, **kw)
-            for key, kw in CASES.items()}
+    return {key: monte_carlo_road(models, road, speed, N, 2024, 20.0, workers=2)
+            for key, (models, road, speed) in CASES.items()}
 
 
 @pytest.mark.parametrize("case", list(CASES))
@@ -167,18 +172,18 @@ def test_monte_carlo_class_scaling_uses_the_same_roads():
     # The same seed gives the same phases, so class E is 16 x class C realization by realization.
     kw = dict(models=("quarter",), speed_m_per_s=12.0, realizations=3, seed=5, duration_s=5.0,
               workers=1)
-    c = constant_speed_road_study(road_class="C", **kw)["quarter"]
-    e = constant_speed_road_study(road_class="E", **kw)["quarter"]
+    c = monte_carlo_road(road=RoadSpec("C"), **kw)["quarter"]
+    e = monte_carlo_road(road=RoadSpec("E"), **kw)["quarter"]
     np.testing.assert_allclose(e.realizations_w, 16 * c.realizations_w, rtol=1e-9)
     assert e.expected_total_power_w == pytest.approx(16 * c.expected_total_power_w, rel=1e-12)
 
 
 def test_same_seed_same_numbers_on_any_workers_and_different_seeds_differ():
-    kw = dict(models=("quarter", "full"), road_class="C", speed_m_per_s=15.0, realizations=4,
+    kw = dict(models=("quarter", "full"), road=RoadSpec("C"), speed_m_per_s=15.0, realizations=4,
               duration_s=5.0)
-    one = constant_speed_road_study(seed=3, workers=1, **kw)
-    two = constant_speed_road_study(seed=3, workers=2, **kw)
-    other = constant_speed_road_study(seed=4, workers=2, **kw)
+    one = monte_carlo_road(seed=3, workers=1, **kw)
+    two = monte_carlo_road(seed=3, workers=2, **kw)
+    other = monte_carlo_road(seed=4, workers=2, **kw)
     for name in ("quarter", "full"):
         assert np.array_equal(one[name].realizations_w, two[name].realizations_w)
         assert one[name].ci_low_w == two[name].ci_low_w and one[name].ci_high_w == two[name].ci_high_w
@@ -187,15 +192,29 @@ def test_same_seed_same_numbers_on_any_workers_and_different_seeds_differ():
 
 
 def test_expected_only_and_bad_arguments():
-    study = constant_speed_road_study(road_class="c", speed_m_per_s=20.0)
+    study = road_study(RoadSpec("c"), DriveSpec(speed_m_per_s=20.0))
     assert study.road_class == "C" and study.realizations == 0
+    assert study.monte_carlo is None and study.road == RoadSpec("C")
     for r in study.results.values():
         assert r.realizations_w is None and r.mean_total_power_w is None
         assert r.expected_total_power_w > 0
-    kw = dict(models=("quarter",), road_class="C", duration_s=2.0)
+    # A stopped vehicle: no power expected, and no Monte Carlo run of it.
+    stopped = road_study(RoadSpec("C"), DriveSpec(speed_m_per_s=0.0), models=("quarter",))
+    assert stopped["quarter"].expected_total_power_w == 0.0
+    with pytest.raises(InputError, match=r"speed_m_per_s = 0\.0: must be > 0"):
+        road_study(RoadSpec("C"), DriveSpec(speed_m_per_s=0.0, duration_s=2.0),
+                   MonteCarloSpec(2), models=("quarter",))
     for bad in (dict(realizations=1), dict(realizations=-2), dict(realizations=2, confidence=1.0),
-                dict(realizations=2, confidence=0.0), dict(realizations=2, speed_m_per_s=0.0),
-                dict(realizations=2, duration_s=0.0), dict(realizations=2, duration_s=math.nan),
+                dict(realizations=2, confidence=0.0)):
+        with pytest.raises(InputError):
+            MonteCarloSpec(**bad)
+    for bad in (dict(speed_m_per_s=20.0, duration_s=0.0), dict(speed_m_per_s=20.0, duration_s=math.nan),
                 dict(speed_m_per_s=-1.0), dict(speed_m_per_s=math.inf)):
         with pytest.raises(InputError):
-            constant_speed_road_study(**{**kw, **bad})
+            DriveSpec(**bad)
+    with pytest.raises(InputError, match="drive = .*must be a DriveSpec of a constant speed"):
+        road_study(RoadSpec("C"), DriveSpec(cycle="NEDC"), models=("quarter",))
+    with pytest.raises(InputError, match="road = 'C': must be a RoadSpec"):
+        road_study("C", models=("quarter",))
+    with pytest.raises(InputError, match="models = \\(\\): must name at least one model"):
+        road_study(models=())

@@ -18,13 +18,9 @@ import pytest
 from regensus.cli import main
 from regensus.errors import InputError
 from regensus.solvers.frequency import harmonic_response
-from regensus.model.assembly import MODEL_NAMES, build_model
-from regensus.studies.sine import (
-    PAPER_SPEEDS_M_PER_S,
-    VEHICLE_SCALE,
-    slowest_decay_rate_1_per_s,
-    sine_speed_study,
-)
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
+from regensus.studies.drive import slowest_decay_rate_1_per_s
+from regensus.studies.sine import PAPER_SPEEDS_M_PER_S, sine_speed_study
 
 SPEEDS = (0.0, 1.0, 10.0, 30.0)
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -176,8 +172,8 @@ def test_progress_is_reported_per_case():
 
 
 @pytest.mark.parametrize("kwargs, fragment", [
-    ({"speeds_m_per_s": (1.0, -2.0)}, r"speeds: .*-2\.0.* m/s is invalid"),
-    ({"speeds_m_per_s": (math.nan,)}, r"speeds: .*nan.* m/s is invalid"),
+    ({"speeds_m_per_s": (1.0, -2.0)}, r"speeds_m_per_s\[1\] = -2\.0: must be a finite number >= 0"),
+    ({"speeds_m_per_s": (math.nan,)}, r"speeds_m_per_s\[0\] = nan: must be a finite number"),
     ({"speeds_m_per_s": ()}, "at least one speed"),
     ({"amplitude_m": 0.0}, "amplitude"),
     ({"wavelength_m": -1.0}, "wavelength"),

@@ -1,14 +1,25 @@
-"""CLI commands of the random-road studies: ``road`` and ``cycle``."""
+"""CLI commands of the random-road studies: ``road`` and ``cycle``.
+
+Each command turns its options into study specifications
+(:mod:`regensus.studies.specs`), runs the study, and reports it as text or JSON and, with
+``--out``, as CSV data and a PNG plot.
+"""
 
 from __future__ import annotations
 
 import click
 
+from regensus import checks
 from regensus.cli.common import MODEL_OPTION, band, common_options, models, road_options
 from regensus.cli.progress import ProgressBar
-from regensus.errors import InputError
 
 __all__ = ["cycle", "road"]
+
+
+def _road_spec(road_class, tracks, n_min, n_max):
+    from regensus.studies.specs import RoadSpec
+
+    return RoadSpec(road_class, tracks=tracks, **band(n_min, n_max))
 
 
 @click.command()
@@ -30,17 +41,67 @@ __all__ = ["cycle", "road"]
 def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
          confidence, step_s, quiet):
     """Expected harvested power at constant speed on an ISO 8608 road (and a Monte Carlo
-    estimate with its confidence interval)."""
-    from regensus.studies.road import constant_speed_road_study
+    estimate with its confidence interval).
+
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    model_name : str
+        A model name or ``"all"``; default ``"all"``.
+    speed : float
+        Constant speed [m/s]; default 20.
+    road_class : str
+        ISO 8608 class A to H; default ``"C"``.
+    tracks : int
+        1 (left = right) or 2 (isotropic coherence); default 1.
+    n_min, n_max : float or None
+        Band edges of the road PSD [cycle/m]; None keeps 0.011 and 2.83.
+    realizations : int
+        Monte Carlo road realizations: 0 (expected value only, the default) or >= 2.
+    seed : int
+        Seed of the realizations; default 1.
+    duration : float
+        Monte Carlo averaging time after the transient [s]; default 60.
+    confidence : float
+        Level of the confidence interval; default 0.99.
+    step_s : float or None
+        Monte Carlo simulation step [s]; None for 1 ms or finer.
+    quiet : bool
+        No progress bar.
+    """
+    from regensus.studies.montecarlo import check_confidence
+    from regensus.studies.road import road_study
+    from regensus.studies.specs import DriveSpec, MonteCarloSpec
 
     if realizations < 0 or realizations == 1:
-        raise InputError(f"--realizations {realizations}: must be 0 (expected value only) or >= 2")
+        raise checks.invalid("--realizations", realizations,
+                             "must be 0 (expected value only) or >= 2")
+    road_spec = _road_spec(road_class, tracks, n_min, n_max)
+    if realizations:
+        drive = DriveSpec(speed_m_per_s=speed, duration_s=duration, step_s=step_s)
+        monte_carlo = MonteCarloSpec(realizations, seed, confidence)
+    else:
+        # The averaging time and step only matter to a Monte Carlo run; the level is checked
+        # all the same, so a typo is reported whether or not realizations are asked for.
+        drive = DriveSpec(speed_m_per_s=speed)
+        check_confidence(confidence)
+        monte_carlo = None
     bar = ProgressBar(realizations, "realizations", enabled=not (quiet or ctx.as_json))
-    study = constant_speed_road_study(models(model_name), road_class, speed, realizations, seed,
-                                      duration, confidence, tracks, ctx.parameters,
-                                      step_s=step_s, band=band(n_min, n_max),
-                                      progress=bar.update)
+    study = road_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
+                       progress=bar.update)
     bar.close()
+    data, lines = _road_report(study, speed, tracks, seed)
+    out = ctx.output_dir()
+    if out is not None:
+        _write_road_files(out, study, data, speed)
+        lines.append(f"wrote road.json, road.csv and road.png to {out}")
+    ctx.emit(data, "\n".join(lines))
+
+
+def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:
+    """The road command's JSON object and text lines."""
     data = {"road_class": study.road_class, "speed_m_per_s": study.speed_m_per_s,
             "tracks": tracks}
     lines = [f"ISO 8608 class {study.road_class} at {speed:g} m/s ({tracks} track(s)); each "
@@ -62,31 +123,33 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
     if study.realizations:
         data.update(realizations=study.realizations, seed=seed, duration_s=study.duration_s,
                     transient_s=study.transient_s)
-    out = ctx.output_dir()
-    if out is not None:
-        from regensus.output import plots
-        from regensus.output.files import save_figure, write_csv, write_json
+    return data, lines
 
-        write_json(out / "road.json", data)
-        names = list(study.results)
-        r = [study.results[n] for n in names]
-        columns = {"model": names, "vehicle_scale": [x.vehicle_scale for x in r],
-                   "expected_total_power_w": [x.expected_total_power_w for x in r]}
-        mc = study.realizations > 0
-        if mc:
-            columns.update(mean_total_power_w=[x.mean_total_power_w for x in r],
-                           ci_low_w=[x.ci_low_w for x in r], ci_high_w=[x.ci_high_w for x in r])
-        write_csv(out / "road.csv", columns, f"class {study.road_class} at {speed:g} m/s; "
-                  f"each model's own total")
-        fig = plots.plot_model_powers(
-            names, [x.vehicle_scale for x in r], [x.expected_total_power_w for x in r],
-            [x.mean_total_power_w for x in r] if mc else None,
-            [x.ci_low_w for x in r] if mc else None, [x.ci_high_w for x in r] if mc else None,
-            title=f"ISO 8608 class {study.road_class} at {speed:g} m/s")
-        save_figure(fig, out / "road.png")
-        plots.close(fig)
-        lines.append(f"wrote road.json, road.csv and road.png to {out}")
-    ctx.emit(data, "\n".join(lines))
+
+def _write_road_files(out, study, data: dict, speed: float) -> None:
+    """road.json, road.csv and road.png into `out`."""
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv, write_json
+
+    write_json(out / "road.json", data)
+    names = list(study.results)
+    r = [study.results[n] for n in names]
+    columns = {"model": names, "vehicle_scale": [x.vehicle_scale for x in r],
+               "expected_total_power_w": [x.expected_total_power_w for x in r]}
+    mc = study.realizations > 0
+    if mc:
+        columns.update(mean_total_power_w=[x.mean_total_power_w for x in r],
+                       ci_low_w=[x.ci_low_w for x in r], ci_high_w=[x.ci_high_w for x in r])
+    write_csv(out / "road.csv", columns, f"class {study.road_class} at {speed:g} m/s; "
+              f"each model's own total")
+    fig = plots.plot_model_powers(
+        names, [x.vehicle_scale for x in r], [x.expected_total_power_w for x in r],
+        [x.mean_total_power_w for x in r] if mc else None,
+        [x.ci_low_w for x in r] if mc else None, [x.ci_high_w for x in r] if mc else None,
+        title=f"ISO 8608 class {study.road_class} at {speed:g} m/s")
+    save_figure(fig, out / "road.png")
+    plots.close(fig)
+
 
 @click.command()
 @click.option("--model", "model_name", type=MODEL_OPTION, default="all", show_default=True)
@@ -105,15 +168,54 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
 def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realizations, seed,
           confidence, step_s, quiet):
     """Drive the models along a driving cycle over N road realizations: cycle-averaged
-    harvested power with its confidence interval."""
-    from regensus.studies.cycle import DEFAULT_CYCLE_STEP_S, run_cycle_study
+    harvested power with its confidence interval.
 
+    \f
+    Parameters
+    ----------
+    ctx : Context
+        The common options.
+    model_name : str
+        A model name or ``"all"``; default ``"all"``.
+    cycle_name : str
+        A built-in cycle or the path of a CSV cycle file; default ``"NEDC"``.
+    road_class : str
+        ISO 8608 class A to H; default ``"C"``.
+    tracks : int
+        1 (left = right) or 2 (isotropic coherence); default 1.
+    n_min, n_max : float or None
+        Band edges of the road PSD [cycle/m]; None keeps 0.011 and 2.83.
+    realizations : int
+        Road realizations, >= 2; default 20.
+    seed : int
+        Seed of the realizations; default 1.
+    confidence : float
+        Level of the confidence interval; default 0.99.
+    step_s : float or None
+        Simulation step [s]; None for 1.25 ms.
+    quiet : bool
+        No progress bar.
+    """
+    from regensus.studies.cycle import cycle_study
+    from regensus.studies.specs import DriveSpec, MonteCarloSpec
+
+    road_spec = _road_spec(road_class, tracks, n_min, n_max)
+    drive = DriveSpec(cycle=cycle_name, step_s=step_s)
+    monte_carlo = MonteCarloSpec(realizations, seed, confidence)
     bar = ProgressBar(realizations, "road realizations", enabled=not (quiet or ctx.as_json))
-    study = run_cycle_study(models(model_name), [cycle_name], [road_class], realizations, seed,
-                            confidence, ctx.parameters,
-                            step_s=DEFAULT_CYCLE_STEP_S if step_s is None else step_s,
-                            n_tracks=tracks, band=band(n_min, n_max), progress=bar.update)
+    study = cycle_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
+                        progress=bar.update)
     bar.close()
+    data, lines = _cycle_report(study, tracks, seed)
+    out = ctx.output_dir()
+    if out is not None:
+        _write_cycle_files(out, study, data, seed)
+        lines.append(f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}")
+    ctx.emit(data, "\n".join(lines))
+
+
+def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
+    """The cycle command's JSON object and text lines."""
     (name,) = study.cycle_names
     letter = study.road_classes[0]
     cyc = study.cycles[name]
@@ -135,25 +237,26 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
             f"[{case.ci_low_w:.6g}, {case.ci_high_w:.6g}]; moving time {case.mean_moving_power_w:.6g} W; "
             f"quasi-stationary expected {case.expected_total_power_w:.6g} W "
             f"(x{case.vehicle_scale} per vehicle)")
-    out = ctx.output_dir()
-    if out is not None:
-        from regensus.output.files import write_csv, write_json
+    return data, lines
 
-        write_json(out / "cycle.json", data)
-        columns = {"realization": list(range(study.realizations))}
-        for model in study.model_names:
-            case = study.cases[(letter, name, model)]
-            columns[f"{model}_total_power_w"] = case.realizations_w
-            columns[f"{model}_moving_power_w"] = case.realizations_moving_w
-        write_csv(out / "cycle_realizations.csv", columns,
-                  f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
-                  f"per realization (model's own total)")
-        from regensus.output import plots
-        from regensus.output.files import save_figure
 
-        fig = plots.plot_realizations([study.cases[(letter, name, m)] for m in study.model_names],
-                                      title=f"{name}, class {letter}")
-        save_figure(fig, out / "cycle.png")
-        plots.close(fig)
-        lines.append(f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}")
-    ctx.emit(data, "\n".join(lines))
+def _write_cycle_files(out, study, data: dict, seed: int) -> None:
+    """cycle.json, cycle_realizations.csv and cycle.png into `out`."""
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv, write_json
+
+    (name,) = study.cycle_names
+    letter = study.road_classes[0]
+    write_json(out / "cycle.json", data)
+    columns = {"realization": list(range(study.realizations))}
+    for model in study.model_names:
+        case = study.cases[(letter, name, model)]
+        columns[f"{model}_total_power_w"] = case.realizations_w
+        columns[f"{model}_moving_power_w"] = case.realizations_moving_w
+    write_csv(out / "cycle_realizations.csv", columns,
+              f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
+              f"per realization (model's own total)")
+    fig = plots.plot_realizations([study.cases[(letter, name, m)] for m in study.model_names],
+                                  title=f"{name}, class {letter}")
+    save_figure(fig, out / "cycle.png")
+    plots.close(fig)

@@ -84,7 +84,7 @@ class DrivingCycle:
     The arrays are copied and made read-only, so a cycle is immutable and can be shared.
     Between samples the speed is linear, so distance and position are exact integrals of
     that piecewise-linear speed (the position is piecewise quadratic).
-    Two cycles compare equal when name, source and both arrays are equal.
+    Two cycles compare equal (and hash alike) when name, source and both arrays are equal.
     """
 
     name: str
@@ -149,7 +149,14 @@ class DrivingCycle:
             and np.array_equal(self.speed_m_per_s, other.speed_m_per_s)
         )
 
-    __hash__ = None  # type: ignore[assignment]  # equal by value, holds arrays: unhashable
+    def __hash__(self) -> int:
+        # By value, like __eq__ (the arrays are read-only); + 0.0 makes -0.0 hash as 0.0.
+        return hash((self.name, self.source, (self.time_s + 0.0).tobytes(),
+                     (self.speed_m_per_s + 0.0).tobytes()))
+
+    def __reduce__(self):
+        # Rebuilt through the constructor, so an unpickled cycle is checked and read-only too.
+        return (DrivingCycle, (self.name, self.time_s, self.speed_m_per_s, self.source))
 
     def __repr__(self) -> str:
         return (

@@ -113,12 +113,14 @@ class StudyCache:
 
     def cycles(self):
         """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
-        from regensus.studies.cycle import run_cycle_study
+        from regensus.studies.cycle import cycle_study
+        from regensus.studies.specs import MonteCarloSpec
 
         def build():
-            return run_cycle_study(realizations=self.realizations, seed=self.seed,
-                                   confidence=self.confidence, parameters=self.parameters,
-                                   workers=self.workers, progress=self.progress)
+            monte_carlo = MonteCarloSpec(self.realizations, self.seed, self.confidence,
+                                         self.workers)
+            return cycle_study(monte_carlo=monte_carlo, parameters=self.parameters,
+                               progress=self.progress)
         return self.get("cycles", build)
 
 

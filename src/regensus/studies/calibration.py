@@ -25,15 +25,18 @@ __all__ = ["CalibrationResult", "main_peak_hz", "calibrate_peak"]
 class CalibrationResult:
     """Outcome of :func:`calibrate_peak`.
 
-    Attributes
+    Parameters
     ----------
     parameter : str
         ``section.key`` that was solved for.
     value : float
         The solved value (in the parameter's unit).
     initial_value : float
+        The value before (in the parameter's unit).
     target_peak_hz, achieved_peak_hz : float
+        The peak frequency asked for and the one reached [Hz].
     model_name : str
+        The model calibrated.
     parameters : ParameterSet
         The parameters with the solved value.
     """
@@ -49,7 +52,23 @@ class CalibrationResult:
 
 def main_peak_hz(model_name: str, parameters: ParameterSet, fmax_hz: float = 25.0,
                  points: int = 501) -> float:
-    """Frequency of the highest peak of the total power transmissibility [Hz]."""
+    """Frequency of the highest peak of the total power transmissibility [Hz].
+
+    Parameters
+    ----------
+    model_name : str
+        ``quarter``, ``half`` or ``full``.
+    parameters : ParameterSet
+        Vehicle and harvester.
+    fmax_hz : float, optional
+        Top of the frequency grid searched [Hz]; default 25.
+    points : int, optional
+        Points of the grid; default 501.
+
+    Returns
+    -------
+    float
+    """
     model = build_model(model_name, parameters)
     result = power_transmissibility(model, frequency_grid(0.0, fmax_hz, points))
     return result.main_peak.frequency_hz
@@ -63,6 +82,26 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
 
     The root is bracketed in [value / span, value * span] around the current value, on a
     logarithmic scale, and found by Brent's method.
+
+    Parameters
+    ----------
+    target_peak_hz : float
+        Where the main peak should be [Hz], in (0, 25).
+    model_name : str, optional
+        The model; default ``"quarter"``.
+    parameter : str, optional
+        ``section.key`` of a positive numeric parameter; default the flywheel inertia.
+    parameters : ParameterSet, optional
+        The starting parameters; default the paper's.
+    span : float, optional
+        The bracket is the current value divided and multiplied by this; default 100.
+    tolerance_hz : float, optional
+        Largest accepted distance of the reached peak from the target [Hz] (at least
+        1e-3 Hz); default 1e-6.
+
+    Returns
+    -------
+    CalibrationResult
 
     Raises
     ------

@@ -9,48 +9,47 @@ What is computed once and reused (the model is linear):
 
 * a road class only scales the PSD, so a realization of class X is sqrt(Gd_X / Gd_ref)
   times the reference realization with the same seed, and every power scales by
-  Gd_X / Gd_ref: the simulation runs once per realization at the reference class and every
-  class follows exactly;
-* each cycle's wheel positions are fixed, so their interpolation weights are computed
-  once (:class:`regensus.excitation.wheel_inputs.DriveSampler`);
-* each model's exact discretization is computed once
-  (:class:`regensus.solvers.timedomain.TimeDomainSimulator`).
+  Gd_X / Gd_ref: the simulation runs once per realization at the first road's class and
+  every class follows exactly;
+* each cycle's wheel positions and each model's exact discretization, by the shared drive
+  set-up (:class:`regensus.studies.drive.DriveSetup`).
 
 The expected value needs no simulation: the quasi-stationary estimate is the time average
-over the cycle of the constant-speed expected power (:mod:`regensus.solvers.stochastic`) at the
-instantaneous speed.
+over the cycle of the constant-speed expected power (:mod:`regensus.solvers.stochastic`) at
+the instantaneous speed.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import trapezoid
 
-from regensus.excitation.cycles import DrivingCycle, load_cycle
-from regensus.errors import InputError
-from regensus.model.assembly import MODEL_NAMES, build_model
-from regensus.studies.montecarlo import check_confidence, check_realizations, confidence_interval, run_realizations
+from regensus import checks
+from regensus.excitation.cycles import DrivingCycle
+from regensus.excitation.iso8608 import class_power_factor
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
-from regensus.excitation.iso8608 import ROAD_CLASSES, RoadSpectrum, class_power_factor
-from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_total_power_vs_speed
-from regensus.solvers.timedomain import TimeDomainSimulator
-from regensus.excitation.wheel_inputs import DriveSampler
-from regensus.model.assembly import VEHICLE_SCALE
+from regensus.studies.drive import DEFAULT_CYCLE_STEP_S, DriveSetup, build_models
+from regensus.studies.montecarlo import confidence_interval
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
-__all__ = ["DEFAULT_CYCLE_STEP_S", "CycleCase", "CycleStudy", "run_cycle_study", "quasi_stationary_power_w",
-           "PAPER_CYCLES", "PAPER_CLASSES"]
+__all__ = ["DEFAULT_CYCLE_STEP_S", "PAPER_CLASSES", "PAPER_CYCLES", "PAPER_DRIVES", "PAPER_ROADS",
+           "CycleCase", "CycleStudy", "cycle_study", "quasi_stationary_power_w"]
 
+#: The paper's cycles and road classes (Fig. 17).
 PAPER_CYCLES = ("NEDC", "HWFET", "FTP-75")
-
-#: Default simulation step of cycle runs [s] (800 Hz). The first-order-hold input makes the
-#: mean power converge as h^2: on FTP-75 and NEDC it is 0.06 % below the h -> 0 limit at
-#: 1.25 ms and 0.04 % at 1 ms (docs/performance.md), far inside the Monte Carlo interval,
-#: and every wheel still gets >= 8 samples per period of the road content up to 120 km/h.
-DEFAULT_CYCLE_STEP_S = 1.25e-3
 PAPER_CLASSES = ("A", "C", "E")
+#: The same as specifications: one road per class, one drive per cycle.
+PAPER_ROADS = tuple(RoadSpec(letter) for letter in PAPER_CLASSES)
+PAPER_DRIVES = tuple(DriveSpec(cycle=name) for name in PAPER_CYCLES)
+
+# Points of the speed grid on which the expected power is computed for the quasi-stationary
+# estimate (linear interpolation in between).
+_EXPECTED_SPEED_POINTS = 81
 
 
 @dataclass(frozen=True)
@@ -59,6 +58,24 @@ class CycleCase:
 
     Powers are the model's own totals [W]; multiply by ``vehicle_scale`` to compare with
     the full vehicle.
+
+    Parameters
+    ----------
+    road_class, cycle_name, model_name : str
+        The case.
+    vehicle_scale : int
+        How many of this model make a vehicle.
+    confidence : float
+        Level of the confidence intervals.
+    realizations_w, realizations_moving_w : numpy.ndarray
+        Cycle-averaged power of each realization over the whole cycle (stops included) and
+        over the moving time [W].
+    mean_total_power_w, ci_low_w, ci_high_w : float
+        Mean over the realizations, stops included, and its confidence interval [W].
+    mean_moving_power_w, ci_moving_low_w, ci_moving_high_w : float
+        The same over the moving time [W].
+    expected_total_power_w, expected_moving_power_w : float
+        Quasi-stationary expected values, stops included and over the moving time [W].
     """
 
     road_class: str
@@ -78,6 +95,12 @@ class CycleCase:
     expected_moving_power_w: float
 
     def to_dict(self) -> dict:
+        """The case as a dict of the CLI's and the figures' JSON keys.
+
+        Returns
+        -------
+        dict
+        """
         return {
             "road_class": self.road_class,
             "cycle": self.cycle_name,
@@ -99,7 +122,33 @@ class CycleCase:
 
 @dataclass(frozen=True)
 class CycleStudy:
-    """All cases of a cycle study, keyed by (road class, cycle name, model name)."""
+    """All cases of a cycle study, keyed by (road class, cycle name, model name).
+
+    Parameters
+    ----------
+    cases : dict of tuple to CycleCase
+        ``study[("C", "NEDC", "full")]`` is one.
+    road_classes, cycle_names, model_names : tuple of str
+        The classes, cycles and models, in order.
+    realizations : int
+        Road realizations.
+    seed : int
+        Their seed.
+    confidence : float
+        Level of the confidence intervals.
+    step_s : float
+        Simulation step [s].
+    n_tracks : int
+        Tracks of the road (1 or 2).
+    cycles : dict of str to DrivingCycle
+        The cycles by name.
+    roads : tuple of RoadSpec
+        The roads as specified.
+    drives : tuple of DriveSpec
+        The drives as specified.
+    monte_carlo : MonteCarloSpec
+        The Monte Carlo run as specified.
+    """
 
     cases: dict
     road_classes: tuple
@@ -111,27 +160,12 @@ class CycleStudy:
     step_s: float
     n_tracks: int
     cycles: dict
+    roads: tuple
+    drives: tuple
+    monte_carlo: MonteCarloSpec
 
     def __getitem__(self, key) -> CycleCase:
         return self.cases[key]
-
-
-def _stop_windows(cycle: DrivingCycle) -> list[tuple[float, float]]:
-    """Intervals where the piecewise-linear speed is zero throughout [s]."""
-    zero = cycle.speed_m_per_s == 0
-    windows = []
-    k = 0
-    t = cycle.time_s
-    while k < zero.size - 1:
-        if zero[k] and zero[k + 1]:
-            j = k + 1
-            while j + 1 < zero.size and zero[j + 1]:
-                j += 1
-            windows.append((float(t[k] - t[0]), float(t[j] - t[0])))
-            k = j
-        else:
-            k += 1
-    return windows
 
 
 def quasi_stationary_power_w(cycle: DrivingCycle, speeds_m_per_s, powers_w,
@@ -139,6 +173,22 @@ def quasi_stationary_power_w(cycle: DrivingCycle, speeds_m_per_s, powers_w,
     """Time average of P(v(t)) over the cycle, and over its moving time [W].
 
     P is given on a speed grid and interpolated linearly; P(0) should be 0.
+
+    Parameters
+    ----------
+    cycle : DrivingCycle
+        The cycle.
+    speeds_m_per_s : array_like
+        Increasing speeds of the grid [m/s], covering the cycle's speeds.
+    powers_w : array_like
+        P at those speeds [W].
+    sample_s : float, optional
+        The average is a trapezoidal integral on this time step [s]; default 0.1.
+
+    Returns
+    -------
+    total_w, moving_w : float
+        Energy over the duration, and over the moving time.
     """
     n = int(np.ceil(cycle.duration_s / sample_s)) + 1
     t = cycle.time_s[0] + np.linspace(0.0, cycle.duration_s, n)
@@ -147,146 +197,118 @@ def quasi_stationary_power_w(cycle: DrivingCycle, speeds_m_per_s, powers_w,
     return energy / cycle.duration_s, energy / cycle.moving_time_s
 
 
-def _class_letter(letter: str) -> str:
-    key = str(letter).strip().upper()
-    if key not in ROAD_CLASSES:
-        raise InputError(f"road class {letter!r}: unknown; valid classes: {', '.join(ROAD_CLASSES)}")
-    return key
+def _specs(items, kind: type, name: str) -> tuple:
+    """One spec or a sequence of them, as a non-empty tuple of `kind`."""
+    specs = (items,) if isinstance(items, kind) else tuple(items)
+    if not specs:
+        raise checks.invalid(name, specs, f"must hold at least one {kind.__name__}")
+    for i, spec in enumerate(specs):
+        if not isinstance(spec, kind):
+            raise checks.invalid(f"{name}[{i}]", spec, f"must be a {kind.__name__}")
+    return specs
 
 
-def run_cycle_study(models=MODEL_NAMES, cycles=PAPER_CYCLES, road_classes=PAPER_CLASSES,
-                    realizations: int = 100, seed: int = 1, confidence: float = 0.99,
-                    parameters: ParameterSet | None = None, step_s: float = DEFAULT_CYCLE_STEP_S,
-                    spacing_m: float = 0.05, n_tracks: int = 1, band: dict | None = None,
-                    workers: int | None = None, progress=None) -> CycleStudy:
-    """Drive every model over every cycle on N road realizations of each class.
+def _check_roads_and_drives(roads: tuple, drives: tuple) -> None:
+    for i, road in enumerate(roads[1:], start=1):
+        if not roads[0].same_but_class(road):
+            raise checks.invalid(f"roads[{i}]", road, "must differ from roads[0] only in "
+                                 "road_class (one set of realizations serves every class)")
+    names = []
+    for i, drive in enumerate(drives):
+        if not drive.is_cycle:
+            raise checks.invalid(f"drives[{i}]", drive, "must be a cycle (road_study drives "
+                                 "a constant speed)")
+        if drive.step_s != drives[0].step_s:
+            raise checks.invalid(f"drives[{i}].step_s", drive.step_s, f"must equal "
+                                 f"drives[0].step_s = {drives[0].step_s!r} (one step per study)")
+        name = drive.driving_cycle().name
+        if name in names:
+            raise checks.invalid(f"drives[{i}]", name, "must be a cycle not driven yet in "
+                                 "this study (one case per cycle name)")
+        names.append(name)
+
+
+def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
+                drives: DriveSpec | Sequence[DriveSpec] = PAPER_DRIVES,
+                monte_carlo: MonteCarloSpec = MonteCarloSpec(),
+                models: Sequence[str] = MODEL_NAMES, parameters: ParameterSet | None = None,
+                progress: Callable[[int, int], None] | None = None) -> CycleStudy:
+    """Drive every model over every cycle on road realizations of each class.
 
     Parameters
     ----------
-    models : sequence of str
-    cycles : sequence of str or DrivingCycle
-        Built-in names (NEDC, HWFET, UDDS, FTP-75), CSV paths or cycles.
-    road_classes : sequence of str
-        ISO 8608 classes A..H.
-    realizations : int
-        N >= 2 road realizations.
-    seed : int
-        Fixes every realization (independent of `workers`).
-    confidence : float
-        Level of the Student-t interval of the mean, in (0, 1).
+    roads : RoadSpec or sequence of RoadSpec, optional
+        The roads, differing only in their class (one set of realizations, at the first
+        road's class, serves them all); default classes A, C and E (:data:`PAPER_ROADS`).
+    drives : DriveSpec or sequence of DriveSpec, optional
+        Cycles (built-in names, CSV paths or :class:`~regensus.excitation.cycles.DrivingCycle`
+        objects), one step for all (default :data:`DEFAULT_CYCLE_STEP_S`, 1.25 ms); default
+        NEDC, HWFET and FTP-75 (:data:`PAPER_DRIVES`).
+    monte_carlo : MonteCarloSpec, optional
+        Realizations (default 100), seed, confidence and workers; the seed fixes every
+        realization whatever the workers.
+    models : sequence of str, optional
+        Model names; default all three.
     parameters : ParameterSet, optional
-    step_s : float
-        Simulation step [s] (default :data:`DEFAULT_CYCLE_STEP_S`, 1.25 ms).
-    spacing_m : float
-        Road grid spacing [m].
-    n_tracks : {1, 2}
-        1: left track = right track (the paper); 2: isotropic coherence over the track
-        width.
-    band : dict, optional
-        ``n_min_cycles_per_m`` / ``n_max_cycles_per_m`` / ``waviness`` of the road PSD.
-    workers : int, optional
-        Processes (default: one per core).
+        Vehicle and harvester; default the paper's.
     progress : callable, optional
-        ``progress(done, total)`` after each realization.
+        ``progress(done, total)`` before the first realization and after each.
+
+    Returns
+    -------
+    CycleStudy
     """
-    n = check_realizations(realizations)
-    c = check_confidence(confidence)
-    if n_tracks not in (1, 2):
-        raise InputError(f"n_tracks = {n_tracks!r}: must be 1 or 2")
-    if not np.isfinite(step_s) or step_s <= 0:
-        raise InputError(f"step = {step_s!r} s: must be finite and > 0")
+    roads = _specs(roads, RoadSpec, "roads")
+    drives = _specs(drives, DriveSpec, "drives")
+    if not isinstance(monte_carlo, MonteCarloSpec):
+        raise checks.invalid("monte_carlo", monte_carlo, "must be a MonteCarloSpec")
+    _check_roads_and_drives(roads, drives)
     params = parameters if parameters is not None else ParameterSet()
-    classes = tuple(_class_letter(k) for k in road_classes)
-    if not classes:
-        raise InputError("road classes: give at least one")
-    cycle_objs = {}
-    for item in cycles:
-        cyc = load_cycle(item)
-        if cyc.moving_time_s <= 0:
-            raise InputError(f"cycle {cyc.name!r}: the vehicle never moves (all speeds 0); a "
-                             f"cycle needs some driving")
-        if cyc.duration_s < 2 * step_s:
-            raise InputError(f"cycle {cyc.name!r}: lasts {cyc.duration_s:g} s, shorter than two "
-                             f"simulation steps of {step_s:g} s")
-        cycle_objs[cyc.name] = cyc
-    if not cycle_objs:
-        raise InputError("cycles: give at least one")
-    band = dict(band or {})
-    reference = RoadSpectrum.from_class(classes[0], **band)
-    model_objs = [build_model(name, params) for name in models]
-    if not model_objs:
-        raise InputError("models: give at least one")
-    wheelbase = params.vehicle.wheelbase_m
-    longest = max(cyc.distance_m for cyc in cycle_objs.values())
-    # The road starts a wheelbase behind the front axle, so every wheel is on it at t = 0.
-    length = longest + wheelbase + 1.0
-    if not np.isfinite(spacing_m) or not 0 < spacing_m <= 0.5 / reference.n_max_cycles_per_m:
-        raise InputError(f"road spacing = {spacing_m!r} m: must be > 0 and <= "
-                         f"{0.5 / reference.n_max_cycles_per_m:.4g} m (half the shortest "
-                         f"wavelength of the band)")
-    n_points = int(np.ceil(length / spacing_m)) + 1
-    samplers, stop_windows = {}, {}
-    for name, cyc in cycle_objs.items():
-        steps = int(np.floor(cyc.duration_s / step_s + 1e-9))
-        time_s = step_s * np.arange(steps + 1)
-        shifted = cyc if cyc.time_s[0] == 0 else DrivingCycle(cyc.name, cyc.time_s - cyc.time_s[0],
-                                                               cyc.speed_m_per_s, cyc.source)
-        samplers[name] = DriveSampler(time_s, shifted, spacing_m, n_points, start_m=wheelbase)
-        stop_windows[name] = _stop_windows(shifted)
-    # The step check of the wheel-input path, once per cycle and model.
-    from regensus.excitation.wheel_inputs import check_step_resolves
-
-    for name, cyc in cycle_objs.items():
-        for model in model_objs:
-            check_step_resolves(model, step_s, cyc.max_speed_m_per_s * reference.n_max_cycles_per_m)
-    simulators = [TimeDomainSimulator(model, step_s) for model in model_objs]
-    cycle_names = tuple(cycle_objs)
-
-    def one_realization(seq):
-        rng = np.random.default_rng(seq)
-        road = generate_road(reference, (n_points - 1) * spacing_m, spacing_m, rng=rng,
-                             n_tracks=n_tracks, track_width_m=params.vehicle.track_width_m)
-        out = np.zeros((len(cycle_names), len(model_objs), 2))
-        for i, name in enumerate(cycle_names):
-            evaluated = {}  # each wheel position once per road and cycle, shared by the models
-            for j, (model, sim) in enumerate(zip(model_objs, simulators)):
-                inputs = samplers[name].inputs(model, road, evaluated, reuse_buffers=True)
-                # Standing on the road at t = 0, not dropped onto it.
-                run = sim.run(inputs, x0="equilibrium", keep_series=False,
-                              harvest_windows_s=stop_windows[name])
-                out[i, j, 0] = run.energy.harvested_j
-                out[i, j, 1] = sum(run.window_harvested_j)
-        return out
-
-    done_callback = (lambda k: progress(k, n)) if progress is not None else None
-    if progress is not None:
-        progress(0, n)
-    rows = np.array(run_realizations(one_realization, seed, n, workers, done_callback))
-
+    model_objs = build_models(models, params)
+    setup = DriveSetup(roads[0], drives, model_objs, params)
+    rows = setup.monte_carlo(_cycle_energies_j, monte_carlo, progress)
     cases = {}
     for j, model in enumerate(model_objs):
-        speeds = np.linspace(0.0, max(cyc.max_speed_m_per_s for cyc in cycle_objs.values()), 81)
-        expected_ref = expected_total_power_vs_speed(model, reference, speeds, n_tracks)
-        for i, name in enumerate(cycle_names):
-            cyc = cycle_objs[name]
-            sim_duration = samplers[name].time_s[-1]
-            moving = cyc.moving_time_s
-            expected_all, expected_moving = quasi_stationary_power_w(cyc, speeds, expected_ref)
-            for letter in classes:
-                factor = class_power_factor(letter, reference=classes[0])
-                total = factor * rows[:, i, j, 0] / sim_duration
-                moving_power = factor * (rows[:, i, j, 0] - rows[:, i, j, 1]) / moving
-                ci = confidence_interval(total, c)
-                ci_moving = confidence_interval(moving_power, c)
-                cases[(letter, name, model.name)] = CycleCase(
-                    road_class=letter, cycle_name=name, model_name=model.name,
-                    vehicle_scale=VEHICLE_SCALE[model.name], confidence=c,
-                    realizations_w=total, realizations_moving_w=moving_power,
-                    mean_total_power_w=ci.mean, ci_low_w=ci.low, ci_high_w=ci.high,
-                    mean_moving_power_w=ci_moving.mean, ci_moving_low_w=ci_moving.low,
-                    ci_moving_high_w=ci_moving.high,
-                    expected_total_power_w=factor * expected_all,
-                    expected_moving_power_w=factor * expected_moving,
-                )
-    return CycleStudy(cases, classes, cycle_names, tuple(m.name for m in model_objs), n, seed, c,
-                      float(step_s), n_tracks, cycle_objs)
+        cases.update(_model_cases(setup, j, roads, rows[:, :, j, :], monte_carlo.confidence))
+    cycles = {drive.name: drive.cycle for drive in setup.drives}
+    return CycleStudy(cases, tuple(road.road_class for road in roads), tuple(cycles),
+                      tuple(m.name for m in model_objs), monte_carlo.realizations,
+                      monte_carlo.seed, monte_carlo.confidence, float(setup.drives[0].step_s),
+                      roads[0].tracks, cycles, roads, drives, monte_carlo)
+
+
+def _cycle_energies_j(run) -> tuple[float, float]:
+    """Harvested energy over the whole run and during its stops [J]."""
+    return run.energy.harvested_j, sum(run.window_harvested_j)
+
+
+def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray,
+                 confidence: float) -> dict:
+    """The cases of model `j` from its energies, shape (realizations, cycles, 2)."""
+    model = setup.models[j]
+    reference = roads[0].road_class
+    top_speed = max(drive.cycle.max_speed_m_per_s for drive in setup.drives)
+    speeds = np.linspace(0.0, top_speed, _EXPECTED_SPEED_POINTS)
+    expected_ref = expected_total_power_vs_speed(model, setup.spectrum, speeds, roads[0].tracks)
+    cases = {}
+    for i, drive in enumerate(setup.drives):
+        cycle = drive.cycle
+        expected_all, expected_moving = quasi_stationary_power_w(cycle, speeds, expected_ref)
+        for road in roads:
+            letter = road.road_class
+            factor = class_power_factor(letter, reference=reference)
+            total = factor * energies_j[:, i, 0] / drive.averaging_s
+            moving = factor * (energies_j[:, i, 0] - energies_j[:, i, 1]) / cycle.moving_time_s
+            ci = confidence_interval(total, confidence)
+            ci_moving = confidence_interval(moving, confidence)
+            cases[(letter, drive.name, model.name)] = CycleCase(
+                road_class=letter, cycle_name=drive.name, model_name=model.name,
+                vehicle_scale=VEHICLE_SCALE[model.name], confidence=confidence,
+                realizations_w=total, realizations_moving_w=moving,
+                mean_total_power_w=ci.mean, ci_low_w=ci.low, ci_high_w=ci.high,
+                mean_moving_power_w=ci_moving.mean, ci_moving_low_w=ci_moving.low,
+                ci_moving_high_w=ci_moving.high,
+                expected_total_power_w=factor * expected_all,
+                expected_moving_power_w=factor * expected_moving,
+            )
+    return cases

@@ -19,10 +19,18 @@ COG_STUDY_POSITIONS = ("centre", "a", "b", "c")
 
 @dataclass(frozen=True)
 class ModelComparison:
-    """Power transmissibility of each model under the paper's single-wheel excitation."""
+    """Power transmissibility of each model under the paper's single-wheel excitation.
+
+    Parameters
+    ----------
+    frequency_hz : numpy.ndarray
+        The frequency grid [Hz].
+    results : dict of str to PowerTransmissibility
+        Per model name; ``comparison["full"]`` is one.
+    """
 
     frequency_hz: np.ndarray
-    results: dict  # model name -> PowerTransmissibility
+    results: dict
 
     def __getitem__(self, name: str) -> PowerTransmissibility:
         return self.results[name]
@@ -30,16 +38,41 @@ class ModelComparison:
 
 @dataclass(frozen=True)
 class CogComparison:
-    """Full model, front right wheel excited, for each COG position."""
+    """Full model, front right wheel excited, for each COG position.
+
+    Parameters
+    ----------
+    frequency_hz : numpy.ndarray
+        The frequency grid [Hz].
+    results : dict of str to PowerTransmissibility
+        Per COG position (``centre``, ``a``, ``b``, ``c``).
+    distances_m : dict of str to dict
+        Per position, the COG's distances to the front and rear axles and the left and right
+        tracks [m].
+    """
 
     frequency_hz: np.ndarray
-    results: dict  # position -> PowerTransmissibility
-    distances_m: dict  # position -> dict of l_f, l_b, l_l, l_r
+    results: dict
+    distances_m: dict
 
 
 def compare_models(parameters: ParameterSet | None = None, frequency_hz=None,
                    models=MODEL_NAMES) -> ModelComparison:
-    """Figs 7 and 8: each model with its paper wheel excited (Q, F, FR)."""
+    """Figs 7 and 8: each model with its paper wheel excited (Q, F, FR).
+
+    Parameters
+    ----------
+    parameters : ParameterSet, optional
+        Vehicle and harvester; default the paper's.
+    frequency_hz : array_like, optional
+        Frequency grid [Hz]; default :func:`~regensus.solvers.frequency.frequency_grid`.
+    models : sequence of str, optional
+        Model names; default all three.
+
+    Returns
+    -------
+    ModelComparison
+    """
     params = parameters if parameters is not None else ParameterSet()
     f = frequency_grid() if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
     results = {name: power_transmissibility(build_model(name, params), f) for name in models}
@@ -48,7 +81,21 @@ def compare_models(parameters: ParameterSet | None = None, frequency_hz=None,
 
 def compare_cog_positions(parameters: ParameterSet | None = None, frequency_hz=None,
                           positions=COG_STUDY_POSITIONS) -> CogComparison:
-    """Figs 12 and 13: the full model with the COG at each position, FR excited."""
+    """Figs 12 and 13: the full model with the COG at each position, FR excited.
+
+    Parameters
+    ----------
+    parameters : ParameterSet, optional
+        Vehicle and harvester; default the paper's.
+    frequency_hz : array_like, optional
+        Frequency grid [Hz]; default :func:`~regensus.solvers.frequency.frequency_grid`.
+    positions : sequence of str, optional
+        COG positions (Fig. 11); default :data:`COG_STUDY_POSITIONS`.
+
+    Returns
+    -------
+    CogComparison
+    """
     params = parameters if parameters is not None else ParameterSet()
     f = frequency_grid() if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
     results, distances = {}, {}

@@ -16,6 +16,7 @@ import multiprocessing
 import numpy as np
 from scipy import stats
 
+from regensus import checks
 from regensus.errors import InputError
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
@@ -24,7 +25,21 @@ __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "ch
 
 @dataclass(frozen=True)
 class ConfidenceInterval:
-    """Mean of N samples with its Student-t confidence interval."""
+    """Mean of N samples with its Student-t confidence interval.
+
+    Parameters
+    ----------
+    mean : float
+        Sample mean.
+    low, high : float
+        Ends of the two-sided interval of the mean.
+    confidence : float
+        Its level, in (0, 1).
+    n : int
+        Number of samples.
+    std : float
+        Sample standard deviation (ddof = 1).
+    """
 
     mean: float
     low: float
@@ -35,7 +50,19 @@ class ConfidenceInterval:
 
 
 def check_realizations(n, minimum: int = 2) -> int:
-    """Validate a number of realizations (at least `minimum`, for an interval)."""
+    """Validate a number of realizations (at least `minimum`, for an interval).
+
+    Parameters
+    ----------
+    n : int
+        The number of realizations (a Python or NumPy integer, not a float).
+    minimum : int, optional
+        Fewest accepted; default 2.
+
+    Returns
+    -------
+    int
+    """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
         raise InputError(f"realizations = {n!r}: must be an integer >= {minimum} "
                          f"(a confidence interval needs at least two)")
@@ -43,16 +70,37 @@ def check_realizations(n, minimum: int = 2) -> int:
 
 
 def check_confidence(confidence) -> float:
-    """Validate a confidence level in (0, 1)."""
-    c = float(confidence)
+    """Validate a confidence level in (0, 1).
+
+    Parameters
+    ----------
+    confidence : float
+        The level, e.g. 0.99.
+
+    Returns
+    -------
+    float
+    """
+    c = checks.real("confidence", confidence)
     if not math.isfinite(c) or not 0 < c < 1:
-        raise InputError(f"confidence = {confidence!r}: must lie strictly between 0 and 1 "
-                         f"(e.g. 0.99)")
+        raise checks.invalid("confidence", c, "must lie strictly between 0 and 1 (e.g. 0.99)")
     return c
 
 
 def confidence_interval(samples, confidence: float = 0.99) -> ConfidenceInterval:
-    """Mean and two-sided Student-t confidence interval of the mean."""
+    """Mean and two-sided Student-t confidence interval of the mean.
+
+    Parameters
+    ----------
+    samples : array_like
+        At least two samples.
+    confidence : float, optional
+        Level of the interval, in (0, 1); default 0.99.
+
+    Returns
+    -------
+    ConfidenceInterval
+    """
     x = np.asarray(samples, dtype=float)
     n = check_realizations(x.size)
     c = check_confidence(confidence)
@@ -63,7 +111,20 @@ def confidence_interval(samples, confidence: float = 0.99) -> ConfidenceInterval
 
 
 def realization_seeds(seed: int, n: int) -> list[np.random.SeedSequence]:
-    """One independent seed sequence per realization, fixed by `seed`."""
+    """One independent seed sequence per realization, fixed by `seed`.
+
+    Parameters
+    ----------
+    seed : int
+        Non-negative seed.
+    n : int
+        Number of realizations.
+
+    Returns
+    -------
+    list of numpy.random.SeedSequence
+        ``SeedSequence(seed).spawn(n)``.
+    """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InputError(f"seed = {seed!r}: must be a non-negative integer")
     return np.random.SeedSequence(int(seed)).spawn(int(n))
@@ -99,6 +160,7 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
     task : callable
         Takes a :class:`numpy.random.SeedSequence`, returns a picklable result.
     seed : int
+        Seed of the realizations (:func:`realization_seeds`).
     n : int
         Number of realizations.
     workers : int, optional

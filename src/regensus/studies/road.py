@@ -2,30 +2,43 @@
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from regensus.errors import InputError
-from regensus.model.assembly import MODEL_NAMES, build_model
-from regensus.studies.montecarlo import check_confidence, check_realizations, confidence_interval, run_realizations
+from regensus import checks
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
-from regensus.excitation.iso8608 import RoadSpectrum
-from regensus.excitation.profiles import generate_road
 from regensus.solvers.stochastic import expected_power
-from regensus.limits import check_sample_count
-from regensus.solvers.timedomain import TimeDomainSimulator
-from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
-from regensus.model.assembly import VEHICLE_SCALE
-from regensus.studies.sine import slowest_decay_rate_1_per_s
+from regensus.studies.drive import DriveSetup, build_models
+from regensus.studies.montecarlo import confidence_interval
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
-__all__ = ["RoadModelResult", "RoadStudy", "constant_speed_road_study"]
+__all__ = ["RoadModelResult", "RoadStudy", "road_study"]
 
 
 @dataclass(frozen=True)
 class RoadModelResult:
-    """One model at constant speed on a random road (the model's own totals) [W]."""
+    """One model at constant speed on a random road (the model's own totals) [W].
+
+    Parameters
+    ----------
+    model_name : str
+        The model.
+    vehicle_scale : int
+        How many of this model make a vehicle (4 quarter, 2 half, 1 full).
+    expected_total_power_w : float
+        Expected total harvested power, from the road PSD [W].
+    expected_power_per_rsa_w : dict of str to float
+        The same per shock absorber [W].
+    realizations_w : numpy.ndarray, optional
+        Monte Carlo: the time-mean total power of each road realization [W].
+    mean_total_power_w : float, optional
+        Monte Carlo: the mean over the realizations [W].
+    ci_low_w, ci_high_w : float, optional
+        Monte Carlo: the Student-t confidence interval of that mean [W].
+    """
 
     model_name: str
     vehicle_scale: int
@@ -39,6 +52,36 @@ class RoadModelResult:
 
 @dataclass(frozen=True)
 class RoadStudy:
+    """The constant-speed road study of every requested model; ``study["full"]`` is one.
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class letter.
+    speed_m_per_s : float
+        The constant speed [m/s].
+    n_tracks : int
+        Tracks of the road (1 or 2).
+    results : dict of str to RoadModelResult
+        Per model name.
+    realizations : int
+        Monte Carlo road realizations, 0 for the expected value only.
+    seed : int or None
+        Seed of the realizations (None without Monte Carlo).
+    duration_s : float or None
+        Averaging time of each realization after the transient [s].
+    transient_s : float or None
+        Start transient skipped before the averaging [s].
+    confidence : float or None
+        Level of the confidence intervals.
+    road : RoadSpec
+        The road as specified.
+    drive : DriveSpec
+        The drive as specified.
+    monte_carlo : MonteCarloSpec or None
+        The Monte Carlo run as specified (None for the expected value only).
+    """
+
     road_class: str
     speed_m_per_s: float
     n_tracks: int
@@ -48,83 +91,78 @@ class RoadStudy:
     duration_s: float | None
     transient_s: float | None
     confidence: float | None
+    road: RoadSpec
+    drive: DriveSpec
+    monte_carlo: MonteCarloSpec | None
 
     def __getitem__(self, name: str) -> RoadModelResult:
         return self.results[name]
 
 
-def constant_speed_road_study(models=MODEL_NAMES, road_class: str = "C", speed_m_per_s: float = 20.0,
-                              realizations: int = 0, seed: int = 1, duration_s: float = 60.0,
-                              confidence: float = 0.99, n_tracks: int = 1,
-                              parameters: ParameterSet | None = None, step_s: float | None = None,
-                              spacing_m: float = 0.05, band: dict | None = None,
-                              transient_tolerance: float = 1e-6, workers: int | None = None,
-                              progress=None) -> RoadStudy:
-    """Expected harvested power at a constant speed and, with realizations, a Monte Carlo
-    estimate from the time-domain simulator with its Student-t confidence interval.
+def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m_per_s=20.0),
+               monte_carlo: MonteCarloSpec | None = None, models: Sequence[str] = MODEL_NAMES,
+               parameters: ParameterSet | None = None,
+               progress: Callable[[int, int], None] | None = None) -> RoadStudy:
+    """Expected harvested power at a constant speed and, with a Monte Carlo spec, an estimate
+    from the time-domain simulator with its Student-t confidence interval.
 
-    Each realization drives the models from rest over a fresh road; the mean is taken over
-    `duration_s` after the transient (the slowest mode's envelope below
-    `transient_tolerance`).
+    Each realization drives the models from static equilibrium over a fresh road; the mean is
+    taken over ``drive.duration_s`` after the start transient (the slowest mode's envelope
+    below ``drive.transient_tolerance``). The drive set-up is
+    :class:`~regensus.studies.drive.DriveSetup`'s.
+
+    Parameters
+    ----------
+    road : RoadSpec, optional
+        The random road; default class C, one track.
+    drive : DriveSpec, optional
+        A constant speed (default 20 m/s for 60 s; the step defaults to 1 ms or finer,
+        :func:`~regensus.studies.drive.default_step_s`).
+    monte_carlo : MonteCarloSpec, optional
+        Realizations, seed, confidence and workers; default None, the expected value only.
+    models : sequence of str, optional
+        Model names; default all three.
+    parameters : ParameterSet, optional
+        Vehicle and harvester; default the paper's.
+    progress : callable, optional
+        ``progress(done, total)`` before the first realization and after each.
+
+    Returns
+    -------
+    RoadStudy
     """
+    if not isinstance(road, RoadSpec):
+        raise checks.invalid("road", road, "must be a RoadSpec")
+    if not isinstance(drive, DriveSpec) or drive.is_cycle:
+        raise checks.invalid("drive", drive, "must be a DriveSpec of a constant speed "
+                             "(cycle_study drives a cycle)")
+    if monte_carlo is not None and not isinstance(monte_carlo, MonteCarloSpec):
+        raise checks.invalid("monte_carlo", monte_carlo, "must be a MonteCarloSpec or None")
     params = parameters if parameters is not None else ParameterSet()
-    spectrum = RoadSpectrum.from_class(road_class, **dict(band or {}))
-    c = check_confidence(confidence)
-    v = float(speed_m_per_s)
-    if not math.isfinite(v) or v < 0:
-        raise InputError(f"speed = {speed_m_per_s!r} m/s: must be finite and >= 0")
-    model_objs = [build_model(name, params) for name in models]
-    expected = {m.name: expected_power(m, spectrum, v, n_tracks) for m in model_objs}
-    results = {name: RoadModelResult(name, VEHICLE_SCALE[name], e.total_w, e.per_rsa_w)
-               for name, e in expected.items()}
-    if realizations == 0:
-        return RoadStudy(spectrum_letter(road_class), v, n_tracks, results, 0, None, None, None, None)
-    n = check_realizations(realizations)
-    if not math.isfinite(duration_s) or duration_s <= 0:
-        raise InputError(f"duration = {duration_s!r} s: must be finite and > 0")
-    if v == 0:
-        raise InputError("speed = 0 m/s: a stopped vehicle harvests nothing; Monte Carlo needs a speed > 0")
-    if step_s is None:
-        # 1 ms, or finer so the road content v * n_max gets >= 10 samples per period.
-        step_s = min(1e-3, 1.0 / (10.0 * v * spectrum.n_max_cycles_per_m))
-    if not math.isfinite(step_s) or step_s <= 0:
-        raise InputError(f"step = {step_s!r} s: must be finite and > 0")
-    settle = max(math.log(1 / transient_tolerance) / slowest_decay_rate_1_per_s(m) for m in model_objs)
-    n_settle = math.ceil(settle / step_s)
-    n_total = check_sample_count(n_settle + math.ceil(duration_s / step_s) + 1,
-                                 f"duration = {duration_s:g} s at a {step_s:g} s step")
-    time_s = step_s * np.arange(n_total)
-    wheelbase = params.vehicle.wheelbase_m
-    length = v * time_s[-1] + wheelbase + 1.0
-    n_points = int(math.ceil(length / spacing_m)) + 1
-    for m in model_objs:
-        check_step_resolves(m, step_s, v * spectrum.n_max_cycles_per_m)
-    sampler = DriveSampler(time_s, v, spacing_m, n_points, start_m=wheelbase)
-    simulators = [TimeDomainSimulator(m, step_s) for m in model_objs]
-
-    def one_realization(seq):
-        road = generate_road(spectrum, (n_points - 1) * spacing_m, spacing_m,
-                             rng=np.random.default_rng(seq), n_tracks=n_tracks,
-                             track_width_m=params.vehicle.track_width_m)
-        evaluated = {}
-        return np.array([sim.run(sampler.inputs(m, road, evaluated, reuse_buffers=True), x0="equilibrium",
-                                 averaging_start_s=n_settle * step_s,
-                                 keep_series=False).mean_total_power_w
-                         for m, sim in zip(model_objs, simulators)])
-
-    done = (lambda k: progress(k, n)) if progress is not None else None
-    if progress is not None:
-        progress(0, n)
-    rows = np.array(run_realizations(one_realization, seed, n, workers, done))
-    for j, m in enumerate(model_objs):
-        ci = confidence_interval(rows[:, j], c)
-        base = results[m.name]
-        results[m.name] = RoadModelResult(m.name, base.vehicle_scale, base.expected_total_power_w,
-                                          base.expected_power_per_rsa_w, rows[:, j], ci.mean,
-                                          ci.low, ci.high)
-    return RoadStudy(spectrum_letter(road_class), v, n_tracks, results, n, seed,
-                     float((n_total - 1 - n_settle) * step_s), settle, c)
+    spectrum = road.spectrum()
+    v = drive.speed_m_per_s
+    model_objs = build_models(models, params)
+    results = {}
+    for model in model_objs:
+        expected = expected_power(model, spectrum, v, road.tracks)
+        results[model.name] = RoadModelResult(model.name, VEHICLE_SCALE[model.name],
+                                              expected.total_w, expected.per_rsa_w)
+    if monte_carlo is None:
+        return RoadStudy(road.road_class, v, road.tracks, results, 0, None, None, None, None,
+                         road, drive, None)
+    setup = DriveSetup(road, [drive], model_objs, params)
+    rows = setup.monte_carlo(_mean_total_power_w, monte_carlo, progress)[:, 0, :, 0]
+    for j, model in enumerate(model_objs):
+        ci = confidence_interval(rows[:, j], monte_carlo.confidence)
+        base = results[model.name]
+        results[model.name] = RoadModelResult(
+            model.name, base.vehicle_scale, base.expected_total_power_w,
+            base.expected_power_per_rsa_w, rows[:, j], ci.mean, ci.low, ci.high)
+    (prepared,) = setup.drives
+    return RoadStudy(road.road_class, v, road.tracks, results, monte_carlo.realizations,
+                     monte_carlo.seed, prepared.averaging_s, prepared.transient_s,
+                     monte_carlo.confidence, road, drive, monte_carlo)
 
 
-def spectrum_letter(letter: str) -> str:
-    return str(letter).strip().upper()
+def _mean_total_power_w(run) -> tuple[float]:
+    return (run.mean_total_power_w,)

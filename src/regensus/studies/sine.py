@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
 from regensus.parameters import ParameterSet
@@ -33,10 +33,11 @@ from regensus.excitation.sine_road import SineRoad
 from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
+from regensus.studies.drive import transient_time_s
 
 __all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "PAPER_SPEEDS_M_PER_S"]
 
-#: How many of each model make a vehicle (the factor the paper's figures apply).
+#: The speeds of the paper's Fig. 10 [m/s].
 PAPER_SPEEDS_M_PER_S = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 
 
@@ -44,12 +45,16 @@ PAPER_SPEEDS_M_PER_S = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
 class SineModelResult:
     """One model's results over the speeds.
 
-    Attributes
+    Parameters
     ----------
+    model_name : str
+        The model.
     total_power_w : ndarray
         The model's own total averaged harvested power at each speed [W].
     per_rsa_power_w : dict of str to ndarray
+        The same per shock absorber [W].
     vehicle_scale : int
+        How many of this model make a vehicle (4 quarter, 2 half, 1 full).
     energy_relative_imbalance : ndarray or None
         Time method only: the energy account's relative imbalance per speed.
     """
@@ -63,7 +68,23 @@ class SineModelResult:
 
 @dataclass(frozen=True)
 class SineStudy:
-    """The sine-road study over all requested models."""
+    """The sine-road study over all requested models; ``study["full"]`` is one.
+
+    Parameters
+    ----------
+    speeds_m_per_s : ndarray
+        The speeds [m/s].
+    amplitude_m, wavelength_m : float
+        The sine road [m].
+    method : str
+        ``"time"`` or ``"frequency"``.
+    results : dict of str to SineModelResult
+        Per model name.
+    transient_s : dict of str to float
+        Per model, the start transient skipped before averaging [s].
+    averaging_s : ndarray or None
+        Time method: the averaging time at each speed [s].
+    """
 
     speeds_m_per_s: np.ndarray
     amplitude_m: float
@@ -81,24 +102,17 @@ def _check(speeds, amplitude_m, wavelength_m, method):
     try:
         v = np.atleast_1d(np.asarray(speeds, dtype=float))
     except (TypeError, ValueError):
-        raise InputError(f"speeds = {speeds!r}: must be numbers [m/s]") from None
+        raise checks.invalid("speeds_m_per_s", speeds, "must be numbers [m/s]") from None
     if v.ndim != 1 or v.size == 0:
-        raise InputError("speeds: give at least one speed [m/s]")
-    bad = [float(x) for x in v if not math.isfinite(x) or x < 0]
+        raise checks.invalid("speeds_m_per_s", speeds, "must hold at least one speed [m/s]")
+    bad = [k for k, x in enumerate(v) if not math.isfinite(x) or x < 0]
     if bad:
-        raise InputError(f"speeds: {bad[0]!r} m/s is invalid; speeds must be finite and >= 0")
-    if not math.isfinite(amplitude_m) or amplitude_m <= 0:
-        raise InputError(f"amplitude = {amplitude_m!r} m: must be finite and > 0")
-    if not math.isfinite(wavelength_m) or wavelength_m <= 0:
-        raise InputError(f"wavelength = {wavelength_m!r} m: must be finite and > 0")
-    if method not in ("time", "frequency"):
-        raise InputError(f"method = {method!r}: must be 'time' or 'frequency'")
+        raise checks.invalid(f"speeds_m_per_s[{bad[0]}]", float(v[bad[0]]),
+                             "must be a finite number >= 0 [m/s]")
+    checks.positive("amplitude_m", amplitude_m, unit="m")
+    checks.positive("wavelength_m", wavelength_m, unit="m")
+    checks.one_of("method", method, ("time", "frequency"))
     return v
-
-
-def slowest_decay_rate_1_per_s(model) -> float:
-    """Smallest -Re(lambda) over the model's poles [1/s]."""
-    return float(np.min(-np.linalg.eigvals(model.state_space.A).real))
 
 
 def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, amplitude_m: float = 0.03,
@@ -111,12 +125,15 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
     Parameters
     ----------
     models : sequence of str
+        Model names; default all three.
     speeds_m_per_s : sequence of float
         Speeds, >= 0 (0 gives no power).
     amplitude_m, wavelength_m : float
         The sine road (paper: 0.03 m and 1 m).
     method : {"time", "frequency"}
+        Simulate in time (default) or take the steady-state harmonic response.
     parameters : ParameterSet, optional
+        Vehicle and harvester; default the paper's.
     samples_per_period : int
         Time method: samples per road period (the step is also at most 1 ms).
     averaging_periods : int
@@ -127,13 +144,9 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
         Called with a short message per simulated case.
     """
     v = _check(speeds_m_per_s, amplitude_m, wavelength_m, method)
-    if not (isinstance(transient_tolerance, (int, float)) and 0 < transient_tolerance < 1):
-        raise InputError(f"transient_tolerance = {transient_tolerance!r}: must lie strictly "
-                         f"between 0 and 1 (e.g. 1e-6)")
-    if not isinstance(samples_per_period, int) or samples_per_period < 8:
-        raise InputError(f"samples_per_period = {samples_per_period!r}: must be an integer >= 8")
-    if not isinstance(averaging_periods, int) or averaging_periods < 1:
-        raise InputError(f"averaging_periods = {averaging_periods!r}: must be an integer >= 1")
+    checks.in_interval("transient_tolerance", transient_tolerance, 0.0, 1.0, closed="neither")
+    checks.integer("samples_per_period", samples_per_period, minimum=8)
+    checks.integer("averaging_periods", averaging_periods, minimum=1)
     params = parameters if parameters is not None else ParameterSet()
     road = SineRoad(amplitude_m, wavelength_m)
     results, transients = {}, {}
@@ -142,8 +155,7 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
         model = build_model(name, params)
         per_rsa = np.zeros((v.size, model.n_corners))
         imbalance = np.zeros(v.size) if method == "time" else None
-        sigma = slowest_decay_rate_1_per_s(model)
-        settle = math.log(1.0 / transient_tolerance) / sigma
+        settle = transient_time_s(model, transient_tolerance)
         transients[name] = settle
         simulators = {}
         for k, speed in enumerate(v):

@@ -1,0 +1,397 @@
+"""The drive set-up the road and cycle studies share: models driven over road realizations.
+
+A Monte Carlo study of harvested power drives every model along every drive over each
+realization of one random road. What that takes is the same for a constant speed and a
+driving cycle, so it is done once, here (:class:`DriveSetup`):
+
+* the time grid of each drive at its step: a constant speed adds the start transient (until
+  the slowest mode's envelope is below the drive's ``transient_tolerance``) before its
+  averaging time; a cycle is sampled from its first to its last whole step;
+* one road long enough for the longest drive, starting a wheelbase behind the front axle so
+  every wheel is on it at t = 0, on the road's grid;
+* the step check (road content at the top speed and the fastest mechanical mode, each
+  >= 8 samples per period) for every drive and model;
+* the wheel-position weights of each drive, computed once
+  (:class:`~regensus.excitation.wheel_inputs.DriveSampler`), and each model's exact
+  discretization, computed once per step
+  (:class:`~regensus.solvers.timedomain.TimeDomainSimulator`);
+* per realization: the seeded road, then every drive and model from static equilibrium on
+  the road (standing on it at t = 0, not dropped onto it);
+* the realizations over the Monte Carlo spec's workers, with ``progress(done, total)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from regensus import checks
+from regensus.excitation.cycles import DrivingCycle
+from regensus.excitation.profiles import RoadProfile, generate_road
+from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
+from regensus.limits import check_sample_count
+from regensus.model.assembly import SuspensionModel, build_model
+from regensus.parameters import ParameterSet
+from regensus.solvers.timedomain import TimeDomainResult, TimeDomainSimulator
+from regensus.studies.montecarlo import run_realizations
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
+
+__all__ = [
+    "DEFAULT_CYCLE_STEP_S",
+    "DEFAULT_STEP_S",
+    "ROAD_MARGIN_M",
+    "DriveSetup",
+    "PreparedDrive",
+    "build_models",
+    "default_step_s",
+    "prepare_drive",
+    "slowest_decay_rate_1_per_s",
+    "stop_windows_s",
+    "transient_time_s",
+]
+
+#: Default simulation step of cycle runs [s] (800 Hz). The first-order-hold input makes the
+#: mean power converge as h^2: on FTP-75 and NEDC it is 0.06 % below the h -> 0 limit at
+#: 1.25 ms and 0.04 % at 1 ms (docs/performance.md), far inside the Monte Carlo interval,
+#: and every wheel still gets >= 8 samples per period of the road content up to 120 km/h.
+DEFAULT_CYCLE_STEP_S = 1.25e-3
+
+#: Default simulation step at a constant speed [s]; finer when the road content needs it
+#: (:func:`default_step_s`).
+DEFAULT_STEP_S = 1e-3
+
+#: The road reaches this far beyond the front axle's last position [m].
+ROAD_MARGIN_M = 1.0
+
+# Samples per period of the road content that the default constant-speed step gives at least.
+_DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
+
+
+def slowest_decay_rate_1_per_s(model: SuspensionModel) -> float:
+    """Smallest -Re(lambda) over the model's poles [1/s].
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model.
+
+    Returns
+    -------
+    float
+    """
+    return float(np.min(-np.linalg.eigvals(model.state_space.A).real))
+
+
+def transient_time_s(model: SuspensionModel, tolerance: float) -> float:
+    """Time after which the slowest mode's envelope ``exp(-sigma t)`` is below `tolerance` [s].
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model.
+    tolerance : float
+        Envelope at which the start transient counts as over, in (0, 1).
+
+    Returns
+    -------
+    float
+        ``ln(1 / tolerance) / sigma``, sigma the slowest decay rate.
+    """
+    return math.log(1.0 / tolerance) / slowest_decay_rate_1_per_s(model)
+
+
+def build_models(names: Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:
+    """The named models with `parameters`.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Model names (``quarter``, ``half``, ``full``), at least one.
+    parameters : ParameterSet
+        Vehicle and harvester parameters.
+
+    Returns
+    -------
+    list of SuspensionModel
+    """
+    models = [build_model(name, parameters) for name in names]
+    if not models:
+        raise checks.invalid("models", tuple(names), "must name at least one model")
+    return models
+
+
+def default_step_s(drive: DriveSpec, road: RoadSpec) -> float:
+    """The simulation step of `drive` on `road` [s]: its own, else the default.
+
+    A cycle's default is :data:`DEFAULT_CYCLE_STEP_S`; a constant speed's is
+    :data:`DEFAULT_STEP_S`, or finer so the road content ``v n_max`` gets at least 10
+    samples per period.
+
+    Parameters
+    ----------
+    drive : DriveSpec
+        The drive (a constant speed must be > 0).
+    road : RoadSpec
+        The road (its band edge ``n_max_cycles_per_m``).
+
+    Returns
+    -------
+    float
+    """
+    if drive.step_s is not None:
+        return drive.step_s
+    if drive.is_cycle:
+        return DEFAULT_CYCLE_STEP_S
+    road_hz = drive.speed_m_per_s * road.n_max_cycles_per_m
+    return min(DEFAULT_STEP_S, 1.0 / (_DEFAULT_SAMPLES_PER_ROAD_PERIOD * road_hz))
+
+
+def stop_windows_s(cycle: DrivingCycle) -> list[tuple[float, float]]:
+    """Intervals where the piecewise-linear speed is zero throughout [s, from the first sample].
+
+    Parameters
+    ----------
+    cycle : DrivingCycle
+        The cycle.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(start, stop)`` of each stop, times from the cycle's first sample.
+    """
+    zero = cycle.speed_m_per_s == 0
+    windows = []
+    k = 0
+    t = cycle.time_s
+    while k < zero.size - 1:
+        if zero[k] and zero[k + 1]:
+            j = k + 1
+            while j + 1 < zero.size and zero[j + 1]:
+                j += 1
+            windows.append((float(t[k] - t[0]), float(t[j] - t[0])))
+            k = j
+        else:
+            k += 1
+    return windows
+
+
+@dataclass(frozen=True, eq=False)
+class PreparedDrive:
+    """One drive on the time grid it is simulated on.
+
+    Parameters
+    ----------
+    name : str
+        The cycle's name, or ``"<v> m/s"`` for a constant speed.
+    spec : DriveSpec
+        The drive as specified.
+    speed : float or DrivingCycle
+        Constant speed [m/s] or the cycle shifted to start at t = 0.
+    step_s : float
+        Simulation step [s].
+    time_s : numpy.ndarray
+        Sample times from 0 [s].
+    distance_m : float
+        Distance the front axle covers [m] (a cycle's whole distance).
+    max_speed_m_per_s : float
+        Top speed [m/s], for the step check.
+    averaging_start_s : float
+        Mean powers are taken from here on [s]: after the start transient at a constant
+        speed (snapped to a sample), 0 for a cycle.
+    averaging_s : float
+        Time the mean powers average over [s].
+    transient_s : float
+        The start transient of a constant speed [s] (its envelope criterion), 0 for a cycle.
+    stop_windows_s : tuple of (float, float)
+        A cycle's stops [s], whose harvested energy is reported separately.
+    cycle : DrivingCycle or None
+        The cycle as loaded (not shifted), None for a constant speed.
+    """
+
+    name: str
+    spec: DriveSpec
+    speed: float | DrivingCycle
+    step_s: float
+    time_s: np.ndarray
+    distance_m: float
+    max_speed_m_per_s: float
+    averaging_start_s: float
+    averaging_s: float
+    transient_s: float
+    stop_windows_s: tuple
+    cycle: DrivingCycle | None
+
+
+def prepare_drive(drive: DriveSpec, road: RoadSpec,
+                  models: Sequence[SuspensionModel]) -> PreparedDrive:
+    """The time grid, distance and top speed of `drive` for a Monte Carlo run.
+
+    Parameters
+    ----------
+    drive : DriveSpec
+        A cycle, or a constant speed > 0.
+    road : RoadSpec
+        The road (the default step depends on its band).
+    models : sequence of SuspensionModel
+        The models driven: the slowest of them sets a constant speed's start transient.
+
+    Returns
+    -------
+    PreparedDrive
+    """
+    if not drive.is_cycle and drive.speed_m_per_s == 0:
+        raise checks.invalid("speed_m_per_s", 0.0, "must be > 0 for a Monte Carlo run (a "
+                             "stopped vehicle harvests nothing)")
+    step = default_step_s(drive, road)
+    if drive.is_cycle:
+        return _prepare_cycle(drive, step)
+    v = drive.speed_m_per_s
+    settle = max(transient_time_s(m, drive.transient_tolerance) for m in models)
+    n_settle = math.ceil(settle / step)
+    n_total = check_sample_count(n_settle + math.ceil(drive.duration_s / step) + 1,
+                                 f"duration_s = {drive.duration_s:g} at step_s = {step:g}")
+    time_s = step * np.arange(n_total)
+    return PreparedDrive(f"{v:g} m/s", drive, v, step, time_s, v * time_s[-1], v,
+                         n_settle * step, float((n_total - 1 - n_settle) * step), settle, (), None)
+
+
+def _prepare_cycle(drive: DriveSpec, step: float) -> PreparedDrive:
+    cycle = drive.driving_cycle()
+    if cycle.duration_s < 2 * step:
+        raise checks.invalid("step_s", step, f"must be at most half the {cycle.duration_s:g} s "
+                             f"of cycle {cycle.name!r}")
+    steps = int(np.floor(cycle.duration_s / step + 1e-9))
+    check_sample_count(steps + 1, f"cycle {cycle.name!r} at step_s = {step:g}")
+    time_s = step * np.arange(steps + 1)
+    shifted = cycle if cycle.time_s[0] == 0 else DrivingCycle(
+        cycle.name, cycle.time_s - cycle.time_s[0], cycle.speed_m_per_s, cycle.source)
+    return PreparedDrive(cycle.name, drive, shifted, step, time_s, cycle.distance_m,
+                         cycle.max_speed_m_per_s, 0.0, float(time_s[-1]), 0.0,
+                         tuple(stop_windows_s(shifted)), cycle)
+
+
+class DriveSetup:
+    """Models driven along drives over realizations of one random road.
+
+    Parameters
+    ----------
+    road : RoadSpec
+        The road whose realizations are driven (every realization at this class).
+    drives : sequence of DriveSpec
+        The drives (cycles, or constant speeds > 0), at least one.
+    models : sequence of SuspensionModel
+        The models, at least one; all see the same realizations (a paired comparison).
+    parameters : ParameterSet
+        Gives the wheelbase (where the road starts) and the track width (two tracks).
+
+    Attributes
+    ----------
+    drives : tuple of PreparedDrive
+        The drives on their time grids.
+    n_points : int
+        Grid points of every road realization.
+    """
+
+    def __init__(self, road: RoadSpec, drives: Sequence[DriveSpec],
+                 models: Sequence[SuspensionModel], parameters: ParameterSet) -> None:
+        self.road = road
+        self.spectrum = road.spectrum()
+        self.models = tuple(models)
+        self.track_width_m = parameters.vehicle.track_width_m
+        self.drives = tuple(prepare_drive(d, road, self.models) for d in drives)
+        if not self.drives:
+            raise checks.invalid("drives", tuple(drives), "must hold at least one drive")
+        wheelbase = parameters.vehicle.wheelbase_m
+        length = max(d.distance_m for d in self.drives) + wheelbase + ROAD_MARGIN_M
+        self.n_points = int(math.ceil(length / road.spacing_m)) + 1
+        for drive in self.drives:
+            for model in self.models:
+                check_step_resolves(model, drive.step_s,
+                                    drive.max_speed_m_per_s * road.n_max_cycles_per_m)
+        self.samplers = tuple(DriveSampler(d.time_s, d.speed, road.spacing_m, self.n_points,
+                                           start_m=wheelbase) for d in self.drives)
+        self._simulators: dict[tuple[int, float], TimeDomainSimulator] = {}
+        for drive in self.drives:
+            for j, model in enumerate(self.models):
+                if (j, drive.step_s) not in self._simulators:
+                    self._simulators[(j, drive.step_s)] = TimeDomainSimulator(model, drive.step_s)
+
+    def road_realization(self, seed: np.random.SeedSequence) -> RoadProfile:
+        """The road of one realization, long enough for every drive.
+
+        Parameters
+        ----------
+        seed : numpy.random.SeedSequence
+            The realization's seed.
+
+        Returns
+        -------
+        RoadProfile
+        """
+        spacing = self.road.spacing_m
+        return generate_road(self.spectrum, (self.n_points - 1) * spacing, spacing,
+                             rng=np.random.default_rng(seed), n_tracks=self.road.tracks,
+                             track_width_m=self.track_width_m)
+
+    def realization(self, seed: np.random.SeedSequence,
+                    measure: Callable[[TimeDomainResult], Sequence[float]]) -> np.ndarray:
+        """Drive every model along every drive over one road realization.
+
+        Parameters
+        ----------
+        seed : numpy.random.SeedSequence
+            The realization's seed.
+        measure : callable
+            ``measure(run)`` picks the numbers kept of one simulated drive (a few floats).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_drives, n_models, n_measured)
+        """
+        road = self.road_realization(seed)
+        out = []
+        for drive, sampler in zip(self.drives, self.samplers):
+            evaluated: dict = {}  # each wheel position once per road and drive, shared by the models
+            row = []
+            for j, model in enumerate(self.models):
+                inputs = sampler.inputs(model, road, evaluated, reuse_buffers=True)
+                run = self._simulators[(j, drive.step_s)].run(
+                    inputs, x0="equilibrium", averaging_start_s=drive.averaging_start_s,
+                    keep_series=False, harvest_windows_s=drive.stop_windows_s)
+                row.append(measure(run))
+            out.append(row)
+        return np.array(out, dtype=float)
+
+    def monte_carlo(self, measure: Callable[[TimeDomainResult], Sequence[float]],
+                    monte_carlo: MonteCarloSpec, progress: Callable[[int, int], None] | None = None
+                    ) -> np.ndarray:
+        """Every realization of the Monte Carlo run, in order.
+
+        Parameters
+        ----------
+        measure : callable
+            ``measure(run)`` picks the numbers kept of one simulated drive.
+        monte_carlo : MonteCarloSpec
+            Realizations, seed and workers.
+        progress : callable, optional
+            ``progress(done, total)``: once with 0 before the first realization, then after
+            each.
+
+        Returns
+        -------
+        numpy.ndarray, shape (realizations, n_drives, n_models, n_measured)
+        """
+        n = monte_carlo.realizations
+        done = None
+        if progress is not None:
+            progress(0, n)
+
+            def done(k: int) -> None:
+                progress(k, n)
+
+        rows = run_realizations(lambda seed: self.realization(seed, measure), monte_carlo.seed,
+                                n, monte_carlo.workers, done)
+        return np.array(rows)
