@@ -178,6 +178,10 @@ class LTISimulator:
         p = self.C.shape[0]
         self.D = np.zeros((p, m)) if D is None else real_matrix("D", D, (p, m))
         self.propagator = Propagator(self.discrete)
+        # Output maps of the propagated coordinates, shared by every run.
+        self._CT = self.C @ self.propagator.T
+        self._CDT = np.hstack([self._CT, self.D]).T  # y = [xi; u] @ CDT, one product per chunk
+        self._has_D = bool(np.any(self.D))
 
     @property
     def method(self) -> str:
@@ -305,9 +309,7 @@ class _Run:
         p = sim.C.shape[0]
         self.outputs = _Series(total, p) if keep_outputs else None
         self.states = _Series(total, self.n) if keep_states else None
-        self.CT = sim.C @ self.prop.T
-        self.CDT = np.hstack([self.CT, sim.D]).T  # y = [xi; u] @ CDT, one product per chunk
-        self.has_D = bool(np.any(sim.D))
+        self.CT, self.CDT, self.has_D = sim._CT, sim._CDT, sim._has_D
         self.count = 0  # samples consumed
         self.u_first: np.ndarray | None = None
         self.u_last: np.ndarray | None = None
