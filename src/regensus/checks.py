@@ -124,10 +124,7 @@ def finite(name: str, value: Any, error: type[RegensusError] = InputError) -> fl
     -------
     float
     """
-    out = real(name, value, error)
-    if not math.isfinite(out):
-        raise invalid(name, out, "must be a finite number", error)
-    return out
+    return _real_where(name, value, math.isfinite, "must be a finite number", error)
 
 
 def positive(name: str, value: Any, error: type[RegensusError] = InputError, unit: str = "") -> float:
@@ -148,10 +145,8 @@ def positive(name: str, value: Any, error: type[RegensusError] = InputError, uni
     -------
     float
     """
-    out = real(name, value, error)
-    if not (math.isfinite(out) and out > 0.0):
-        raise invalid(name, out, f"must be a finite number > 0{_unit(unit)}", error)
-    return out
+    return _real_where(name, value, lambda x: math.isfinite(x) and x > 0.0,
+                       f"must be a finite number > 0{_unit(unit)}", error)
 
 
 def non_negative(name: str, value: Any, error: type[RegensusError] = InputError,
@@ -173,10 +168,8 @@ def non_negative(name: str, value: Any, error: type[RegensusError] = InputError,
     -------
     float
     """
-    out = real(name, value, error)
-    if not (math.isfinite(out) and out >= 0.0):
-        raise invalid(name, out, f"must be a finite number >= 0{_unit(unit)}", error)
-    return out
+    return _real_where(name, value, lambda x: math.isfinite(x) and x >= 0.0,
+                       f"must be a finite number >= 0{_unit(unit)}", error)
 
 
 def in_interval(name: str, value: Any, low: float, high: float, *, closed: str = "both",
@@ -204,16 +197,18 @@ def in_interval(name: str, value: Any, low: float, high: float, *, closed: str =
     -------
     float
     """
-    out = real(name, value, error)
-    left_ok = out >= low if closed in ("both", "left") else out > low
-    right_ok = out <= high if closed in ("both", "right") else out < high
-    if not (math.isfinite(out) and left_ok and right_ok):
-        opening = "[" if closed in ("both", "left") else "("
-        closing = "]" if closed in ("both", "right") else ")"
-        reason = f" ({why})" if why else ""
-        raise invalid(name, out, f"must lie in {opening}{low:g}, {high:g}{closing}{_unit(unit)}{reason}",
-                      error)
-    return out
+    left_closed = closed in ("both", "left")
+    right_closed = closed in ("both", "right")
+
+    def inside(x: float) -> bool:
+        return (math.isfinite(x) and (x >= low if left_closed else x > low)
+                and (x <= high if right_closed else x < high))
+
+    opening = "[" if left_closed else "("
+    closing = "]" if right_closed else ")"
+    reason = f" ({why})" if why else ""
+    return _real_where(name, value, inside,
+                       f"must lie in {opening}{low:g}, {high:g}{closing}{_unit(unit)}{reason}", error)
 
 
 def integer(name: str, value: Any, minimum: int | None = None, maximum: int | None = None,
@@ -273,6 +268,14 @@ def one_of(name: str, value: Any, choices: Iterable[str], error: type[RegensusEr
                 return choice
     suffix = "" if case_sensitive else " (case-insensitive)"
     raise invalid(name, value, f"must be one of {', '.join(options)}{suffix}", error)
+
+
+def _real_where(name: str, value: Any, holds, rule: str, error: type[RegensusError]) -> float:
+    """`value` as a float for which ``holds(value)`` is true, else the error stating `rule`."""
+    out = real(name, value, error)
+    if not holds(out):
+        raise invalid(name, out, rule, error)
+    return out
 
 
 def _unit(unit: str) -> str:
