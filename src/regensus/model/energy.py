@@ -138,6 +138,24 @@ class ExtendedLayout:
         np.add.at(v, indices, values)
         return v
 
+    def block_form(self, indices, block) -> np.ndarray:
+        """A form on ``w`` that is `block` on the entries `indices` and zero elsewhere.
+
+        Parameters
+        ----------
+        indices : array_like of int
+            Positions in ``w`` (e.g. ``q_rate``), one per row and column of `block`.
+        block : array_like, shape (len(indices), len(indices))
+            The form on those entries.
+
+        Returns
+        -------
+        ndarray, shape (size, size)
+        """
+        Q = np.zeros((self.size, self.size))
+        Q[np.ix_(indices, indices)] += block
+        return Q
+
     def unit(self, index: int) -> np.ndarray:
         """The row picking one entry of ``w``.
 
@@ -345,9 +363,7 @@ def kinetic_energy_form(model: SuspensionModel) -> np.ndarray:
     ndarray, shape (size, size)
     """
     at = ExtendedLayout(model)
-    Q = np.zeros((at.size, at.size))
-    Q[np.ix_(at.q_rate, at.q_rate)] += 0.5 * model.mass_matrix
-    return Q
+    return at.block_form(at.q_rate, 0.5 * model.mass_matrix)
 
 
 def potential_energy_form(model: SuspensionModel) -> np.ndarray:
@@ -364,8 +380,7 @@ def potential_energy_form(model: SuspensionModel) -> np.ndarray:
     """
     at = ExtendedLayout(model)
     S = model.stroke_matrix
-    Q = np.zeros((at.size, at.size))
-    Q[np.ix_(at.q, at.q)] += 0.5 * S.T @ (model.suspension_stiffness[:, None] * S)
+    Q = at.block_form(at.q, 0.5 * S.T @ (model.suspension_stiffness[:, None] * S))
     for i in range(model.n_corners):
         deflection = at.tyre_deflection(i)
         Q += 0.5 * model.tyre_stiffness[i] * _symmetric_outer(deflection, deflection)
@@ -385,9 +400,7 @@ def magnetic_energy_form(model: SuspensionModel) -> np.ndarray:
     ndarray, shape (size, size)
     """
     at = ExtendedLayout(model)
-    Q = np.zeros((at.size, at.size))
-    Q[np.ix_(at.current, at.current)] += 0.5 * model.harvester.coil_inductance_h * np.eye(model.n_corners)
-    return Q
+    return at.block_form(at.current, 0.5 * model.harvester.coil_inductance_h * np.eye(model.n_corners))
 
 
 def stored_energy_form(model: SuspensionModel) -> np.ndarray:
