@@ -106,8 +106,7 @@ class LTIResult:
         -------
         float
         """
-        Q = symmetric_form("Q", Q, self.initial_vector.size)
-        return float(self.initial_vector @ Q @ self.initial_vector)
+        return self._value_at(self.initial_vector, Q)
 
     def evaluate_final(self, Q: Any) -> float:
         """``w^T Q w`` at the last sample.
@@ -121,8 +120,13 @@ class LTIResult:
         -------
         float
         """
-        Q = symmetric_form("Q", Q, self.final_vector.size)
-        return float(self.final_vector @ Q @ self.final_vector)
+        return self._value_at(self.final_vector, Q)
+
+    @staticmethod
+    def _value_at(vector: np.ndarray, Q: Any) -> float:
+        """``w^T Q w`` at `vector`, with `Q` checked against its size."""
+        Q = symmetric_form("Q", Q, vector.size)
+        return float(vector @ Q @ vector)
 
 
 
