@@ -472,3 +472,12 @@ def test_reachable_basis_of_two_identical_subsystems_driven_alike():
     assert np.allclose(U.T @ antisymmetric, 0.0, atol=1e-10)
     # Driving the two subsystems separately reaches everything: no reduction.
     assert reachable_basis(A, np.hstack([np.vstack([b, 0 * b]), np.vstack([0 * b, b])])) is None
+
+
+def test_reachable_basis_checks_the_system_like_the_simulator():
+    from regensus.solvers.lti import reachable_basis
+
+    with pytest.raises(InputError, match=r"^A = <ndarray of shape \(2, 3\)>: must be square"):
+        reachable_basis(np.zeros((2, 3)), np.ones((2, 1)))
+    with pytest.raises(InputError, match=r"^B = .*: must have at least one column"):
+        reachable_basis(-np.eye(2), np.zeros((2, 0)))

@@ -8,7 +8,7 @@ import numpy as np
 import scipy.linalg
 
 from regensus.solvers.lti.discretize import DEFAULT_CONDITION_LIMIT
-from regensus.solvers.lti.validate import real_matrix
+from regensus.solvers.lti.validate import system_matrices
 
 __all__ = ["reachable_basis"]
 
@@ -42,9 +42,8 @@ def reachable_basis(A: Any, B: Any, rtol: float = 1e-7, cluster_rtol: float = 1e
         ``U`` with ``r < n`` orthonormal columns, or None when every mode is reachable, ``A``
         is ill-conditioned, or the subspace fails the invariance check.
     """
-    A = real_matrix("A", A, (None, None))
+    A, B = system_matrices(A, B)
     n = A.shape[0]
-    B = real_matrix("B", B, (n, None))
     lam, V = scipy.linalg.eig(A)
     if np.linalg.cond(V) > DEFAULT_CONDITION_LIMIT:
         return None
