@@ -463,3 +463,14 @@ def test_calibrate_half_model():
 def test_calibrate_errors(kwargs, error, match):
     with pytest.raises(error, match=match):
         calibrate_peak(**kwargs)
+
+
+def test_studies_check_their_frequencies_like_the_solver():
+    from regensus.solvers.frequency import frequency_axis
+    from regensus.studies.frequency import compare_cog_positions, compare_models
+
+    assert np.array_equal(frequency_axis(), frequency_grid())
+    assert np.array_equal(frequency_axis([1.0, 2.5]), [1.0, 2.5])
+    for study in (compare_models, compare_cog_positions):
+        with pytest.raises(InputError, match=r"^frequency_hz = \[-1.0\]: must be a non-empty 1-D array"):
+            study(frequency_hz=[-1.0])

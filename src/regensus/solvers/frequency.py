@@ -29,6 +29,7 @@ __all__ = [
     "Peak",
     "PowerTransmissibility",
     "frequency_grid",
+    "frequency_axis",
     "default_excited_wheel",
     "harmonic_response",
     "current_transfer",
@@ -85,6 +86,27 @@ def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = 25.0, points: int = 25
         raise checks.invalid("fmax", fmax, f"must be > fmin = {fmin:g} Hz")
     n = checks.integer("points", points, minimum=2, maximum=MAX_FREQUENCY_POINTS)
     return np.linspace(fmin, fmax, n)
+
+
+def frequency_axis(frequency_hz=None) -> np.ndarray:
+    """The frequencies a response is computed on: the given ones checked, or the default grid.
+
+    Parameters
+    ----------
+    frequency_hz : array_like, optional
+        Frequencies [Hz], a non-empty 1-D array of finite values >= 0 (a scalar is one
+        frequency); default :func:`frequency_grid` (0 to 25 Hz, 2501 points).
+
+    Returns
+    -------
+    ndarray, shape (nf,)
+
+    Raises
+    ------
+    InputError
+        If a frequency breaks the rule.
+    """
+    return frequency_grid() if frequency_hz is None else _check_frequencies(frequency_hz)
 
 
 def _check_frequencies(frequency_hz) -> np.ndarray:
@@ -431,7 +453,7 @@ def power_transmissibility(model: SuspensionModel, frequency_hz=None, wheel: str
     refine_peaks : bool
         Locate peaks between grid points by a bounded search (default True).
     """
-    f = frequency_grid() if frequency_hz is None else _check_frequencies(frequency_hz)
+    f = frequency_axis(frequency_hz)
     if wheel_amplitudes_m is None:
         name = wheel if wheel is not None else default_excited_wheel(model)
         Y = _wheel_inputs(model, 1, name)[0]

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from regensus.solvers.frequency import PowerTransmissibility, frequency_grid, power_transmissibility
+from regensus.solvers.frequency import PowerTransmissibility, frequency_axis, power_transmissibility
 from regensus.model.assembly import MODEL_NAMES, build_model
 from regensus.parameters import ParameterSet
 
@@ -74,7 +74,7 @@ def compare_models(parameters: ParameterSet | None = None, frequency_hz=None,
     ModelComparison
     """
     params = parameters if parameters is not None else ParameterSet()
-    f = frequency_grid() if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
+    f = frequency_axis(frequency_hz)
     results = {name: power_transmissibility(build_model(name, params), f) for name in models}
     return ModelComparison(f, results)
 
@@ -97,7 +97,7 @@ def compare_cog_positions(parameters: ParameterSet | None = None, frequency_hz=N
     CogComparison
     """
     params = parameters if parameters is not None else ParameterSet()
-    f = frequency_grid() if frequency_hz is None else np.asarray(frequency_hz, dtype=float)
+    f = frequency_axis(frequency_hz)
     results, distances = {}, {}
     for position in positions:
         vehicle = params.vehicle.with_cog(position)
