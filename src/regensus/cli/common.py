@@ -10,6 +10,7 @@ from pathlib import Path
 import click
 
 from regensus import checks
+from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
 from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES
@@ -154,6 +155,43 @@ class Context:
             click.echo(json.dumps(to_jsonable(data)))
         else:
             click.echo(text)
+
+    def finish(self, data: dict, lines: list[str], write_files) -> None:
+        """Write the command's files into ``--out`` when it is given, then print the result.
+
+        Parameters
+        ----------
+        data : dict
+            What ``--json`` prints.
+        lines : list of str
+            The text printed otherwise, one line each; the line `write_files` returns is
+            appended.
+        write_files : callable
+            ``write_files(out) -> str`` writes into the ``--out`` directory `out` (a Path)
+            and says what it wrote; called only with ``--out``.
+        """
+        out = self.output_dir()
+        if out is not None:
+            lines.append(write_files(out))
+        self.emit(data, "\n".join(lines))
+
+    def progress_bar(self, total: int, label: str, quiet: bool) -> ProgressBar:
+        """A progress bar on stderr, silent with ``--quiet`` or ``--json``.
+
+        Parameters
+        ----------
+        total : int
+            Units of work in the run.
+        label : str
+            What is counted ("road realizations").
+        quiet : bool
+            The command's ``--quiet``.
+
+        Returns
+        -------
+        ProgressBar
+        """
+        return ProgressBar(total, label, enabled=not (quiet or self.as_json))
 
     def note(self, message: str) -> None:
         """A progress/info line on stderr, silent with ``--json``.

@@ -6,7 +6,6 @@ import click
 
 from regensus import checks
 from regensus.cli.common import common_options, not_given
-from regensus.cli.progress import ProgressBar
 
 __all__ = ["figure", "reproduce"]
 
@@ -47,7 +46,7 @@ def figure(ctx, numbers, realizations, seed, quiet):
     if out is None:
         raise not_given("--out", "must name the directory the figures are written to, "
                                  "e.g. --out figures")
-    bar = ProgressBar(realizations, "road realizations (Fig. 17)", enabled=not (quiet or ctx.as_json))
+    bar = ctx.progress_bar(realizations, "road realizations (Fig. 17)", quiet)
     cache = StudyCache(ctx.parameters, realizations=realizations, seed=seed, progress=bar.update)
     written = {}
     for number in numbers:
@@ -93,9 +92,8 @@ def reproduce(ctx, realizations, seed, workers, quiet):
                                  "e.g. --out results")
     if workers is not None:
         checks.integer("--workers", workers, minimum=1)
-    show = not (quiet or ctx.as_json)
-    bar = ProgressBar(realizations, "road realizations", enabled=show)
-    log = (lambda text: click.echo(text, err=True)) if show else None
+    bar = ctx.progress_bar(realizations, "road realizations", quiet)
+    log = (lambda text: click.echo(text, err=True)) if bar.enabled else None
     summary = run(ctx.out, realizations, seed, ctx.parameters, workers, log, bar.update,
                   command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}")
     bar.close()

@@ -80,11 +80,7 @@ def params(ctx):
     """
     data = ctx.parameters.to_dict()
     data["modes"] = _modes(ctx.parameters)
-    lines = _params_text(data)
-    out = ctx.output_dir()
-    if out is not None:
-        lines.append(_write_params(out, data))
-    ctx.emit(data, "\n".join(lines))
+    ctx.finish(data, _params_text(data), lambda out: _write_params(out, data))
 
 
 # --- freq --------------------------------------------------------------------------------
@@ -197,10 +193,7 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     for name, r in results.items():
         peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
         lines.append(f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}")
-    out = ctx.output_dir()
-    if out is not None:
-        lines.append(_write_freq(out, f, results, cog))
-    ctx.emit(data, "\n".join(lines))
+    ctx.finish(data, lines, lambda out: _write_freq(out, f, results, cog))
 
 
 # --- calibrate ---------------------------------------------------------------------------

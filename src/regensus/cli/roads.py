@@ -11,7 +11,6 @@ import click
 
 from regensus import checks
 from regensus.cli.common import MODEL_OPTION, band, common_options, models, road_options
-from regensus.cli.progress import ProgressBar
 
 __all__ = ["cycle", "road"]
 
@@ -88,16 +87,12 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
         drive = DriveSpec(speed_m_per_s=speed)
         check_confidence(confidence)
         monte_carlo = None
-    bar = ProgressBar(realizations, "realizations", enabled=not (quiet or ctx.as_json))
+    bar = ctx.progress_bar(realizations, "realizations", quiet)
     study = road_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
                        progress=bar.update)
     bar.close()
     data, lines = _road_report(study, speed, tracks, seed)
-    out = ctx.output_dir()
-    if out is not None:
-        _write_road_files(out, study, data, speed)
-        lines.append(f"wrote road.json, road.csv and road.png to {out}")
-    ctx.emit(data, "\n".join(lines))
+    ctx.finish(data, lines, lambda out: _write_road_files(out, study, data, speed))
 
 
 def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:
@@ -126,8 +121,8 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
     return data, lines
 
 
-def _write_road_files(out, study, data: dict, speed: float) -> None:
-    """road.json, road.csv and road.png into `out`."""
+def _write_road_files(out, study, data: dict, speed: float) -> str:
+    """road.json, road.csv and road.png into `out`; the line saying so."""
     from regensus.output import plots
     from regensus.output.files import save_figure, write_csv, write_json
 
@@ -149,6 +144,7 @@ def _write_road_files(out, study, data: dict, speed: float) -> None:
         title=f"ISO 8608 class {study.road_class} at {speed:g} m/s")
     save_figure(fig, out / "road.png")
     plots.close(fig)
+    return f"wrote road.json, road.csv and road.png to {out}"
 
 
 @click.command()
@@ -202,16 +198,12 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
     road_spec = _road_spec(road_class, tracks, n_min, n_max)
     drive = DriveSpec(cycle=cycle_name, step_s=step_s)
     monte_carlo = MonteCarloSpec(realizations, seed, confidence)
-    bar = ProgressBar(realizations, "road realizations", enabled=not (quiet or ctx.as_json))
+    bar = ctx.progress_bar(realizations, "road realizations", quiet)
     study = cycle_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
                         progress=bar.update)
     bar.close()
     data, lines = _cycle_report(study, tracks, seed)
-    out = ctx.output_dir()
-    if out is not None:
-        _write_cycle_files(out, study, data, seed)
-        lines.append(f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}")
-    ctx.emit(data, "\n".join(lines))
+    ctx.finish(data, lines, lambda out: _write_cycle_files(out, study, data, seed))
 
 
 def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
@@ -240,8 +232,8 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
     return data, lines
 
 
-def _write_cycle_files(out, study, data: dict, seed: int) -> None:
-    """cycle.json, cycle_realizations.csv and cycle.png into `out`."""
+def _write_cycle_files(out, study, data: dict, seed: int) -> str:
+    """cycle.json, cycle_realizations.csv and cycle.png into `out`; the line saying so."""
     from regensus.output import plots
     from regensus.output.files import save_figure, write_csv, write_json
 
@@ -260,3 +252,4 @@ def _write_cycle_files(out, study, data: dict, seed: int) -> None:
                                   title=f"{name}, class {letter}")
     save_figure(fig, out / "cycle.png")
     plots.close(fig)
+    return f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}"

@@ -77,19 +77,21 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method):
         row = f"{v:11.3g}" + "".join(f"  {r.total_power_w[k]:14.6g}" for r in study.results.values())
         row += "".join(f"  {r.vehicle_scale * r.total_power_w[k]:16.6g}" for r in study.results.values())
         lines.append(row)
-    out = ctx.output_dir()
-    if out is not None:
-        from regensus.output import plots
-        from regensus.output.files import save_figure, write_csv
+    ctx.finish(data, lines, lambda out: _write_sine_files(out, study, amplitude, wavelength, method))
 
-        columns = {"speed_m_per_s": study.speeds_m_per_s}
-        for name, r in study.results.items():
-            columns[f"{name}_total_power_w"] = r.total_power_w
-            columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
-        write_csv(out / "sine_speed.csv", columns,
-                  f"sine road A={amplitude:g} m, wavelength={wavelength:g} m, method={method}")
-        fig = plots.plot_fig10(study)
-        save_figure(fig, out / "sine_speed.png")
-        plots.close(fig)
-        lines.append(f"wrote sine_speed.csv and sine_speed.png to {out}")
-    ctx.emit(data, "\n".join(lines))
+
+def _write_sine_files(out, study, amplitude: float, wavelength: float, method: str) -> str:
+    """sine_speed.csv and sine_speed.png into `out`; the line saying so."""
+    from regensus.output import plots
+    from regensus.output.files import save_figure, write_csv
+
+    columns = {"speed_m_per_s": study.speeds_m_per_s}
+    for name, r in study.results.items():
+        columns[f"{name}_total_power_w"] = r.total_power_w
+        columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
+    write_csv(out / "sine_speed.csv", columns,
+              f"sine road A={amplitude:g} m, wavelength={wavelength:g} m, method={method}")
+    fig = plots.plot_fig10(study)
+    save_figure(fig, out / "sine_speed.png")
+    plots.close(fig)
+    return f"wrote sine_speed.csv and sine_speed.png to {out}"
