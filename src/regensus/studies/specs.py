@@ -53,8 +53,37 @@ def _set(spec, name: str, value: Any) -> None:
     object.__setattr__(spec, name, value)
 
 
+class _FieldsDict:
+    """``to_dict``/``from_dict`` of a spec whose fields are all plain JSON-able values."""
+
+    def to_dict(self) -> dict:
+        """The fields as a JSON-able dict (:meth:`from_dict` gives the spec back).
+
+        Returns
+        -------
+        dict
+        """
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: Mapping):
+        """The spec from :meth:`to_dict`'s dict (missing fields take their defaults).
+
+        Parameters
+        ----------
+        data : mapping
+            Field name to value.
+
+        Returns
+        -------
+        RoadSpec or MonteCarloSpec
+            A spec of the class it is called on.
+        """
+        return _from_mapping(cls, data)
+
+
 @dataclass(frozen=True)
-class RoadSpec:
+class RoadSpec(_FieldsDict):
     """An ISO 8608 random road: class, spectrum band, waviness, tracks, coherence and grid.
 
     Parameters
@@ -143,30 +172,6 @@ class RoadSpec:
             True when one set of realizations serves both (a class only scales the PSD).
         """
         return isinstance(other, RoadSpec) and other.with_class(self.road_class) == self
-
-    def to_dict(self) -> dict:
-        """The fields as a JSON-able dict (:meth:`from_dict` gives the spec back).
-
-        Returns
-        -------
-        dict
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: Mapping) -> RoadSpec:
-        """A road from :meth:`to_dict`'s dict (missing fields take their defaults).
-
-        Parameters
-        ----------
-        data : mapping
-            Field name to value.
-
-        Returns
-        -------
-        RoadSpec
-        """
-        return _from_mapping(cls, data)
 
 
 @dataclass(frozen=True)
@@ -287,7 +292,7 @@ def _checked_cycle(cycle: Any) -> str | DrivingCycle:
 
 
 @dataclass(frozen=True)
-class MonteCarloSpec:
+class MonteCarloSpec(_FieldsDict):
     """A Monte Carlo run over road realizations.
 
     Realization ``r`` draws its road from ``SeedSequence(seed).spawn(realizations)[r]``, so
@@ -321,28 +326,4 @@ class MonteCarloSpec:
         _set(self, "confidence", check_confidence(self.confidence))
         if self.workers is not None:
             _set(self, "workers", checks.integer("workers", self.workers, minimum=1))
-
-    def to_dict(self) -> dict:
-        """The fields as a JSON-able dict (:meth:`from_dict` gives the spec back).
-
-        Returns
-        -------
-        dict
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: Mapping) -> MonteCarloSpec:
-        """A Monte Carlo run from :meth:`to_dict`'s dict (missing fields take defaults).
-
-        Parameters
-        ----------
-        data : mapping
-            Field name to value.
-
-        Returns
-        -------
-        MonteCarloSpec
-        """
-        return _from_mapping(cls, data)
 
