@@ -186,15 +186,17 @@ def test_moving_time_is_exact_for_linear_pieces():
 
 
 def test_constructor_rules():
-    with pytest.raises(InputError):
+    # One line NAME = VALUE: RULE naming the first offending sample (values as plain floats).
+    with pytest.raises(InputError, match=r"^cycle 'x' speed_m_per_s\[1\] = -1.0: must be >= 0$"):
         DrivingCycle("x", [0.0, 1.0], [0.0, -1.0], "")
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=r"^cycle 'x' time_s\[1\] = 0.0: must be greater than "
+                                         r"time_s\[0\] = 0.0 \(times must increase strictly\)$"):
         DrivingCycle("x", [0.0, 0.0], [0.0, 1.0], "")
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=r"^cycle 'x' samples = 1: must be at least two$"):
         DrivingCycle("x", [0.0], [0.0], "")
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=r"^cycle 'x' speed_m_per_s length = 2: must equal the 3"):
         DrivingCycle("x", [0.0, 1.0, 2.0], [0.0, 1.0], "")
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match=r"^cycle 'x' time_s\[1\] = inf: must be finite$"):
         DrivingCycle("x", [0.0, np.inf], [0.0, 1.0], "")
 
 

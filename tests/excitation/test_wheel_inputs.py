@@ -465,12 +465,17 @@ def test_bad_constant_speed(models, speed):
 def test_bad_speed_objects(models):
     with pytest.raises(InputError, match="must be a number"):
         as_speed_profile("fast")
-    with pytest.raises(InputError, match="speeds must be finite and >= 0"):
+    # The driving cycle's own sample checks, naming the speed trace.
+    with pytest.raises(InputError, match=r"^speed trace speed_m_per_s\[1\] = -1.0: must be >= 0$"):
         SpeedTrace([0.0, 1.0], [1.0, -1.0])
-    with pytest.raises(InputError, match="strictly increasing"):
+    with pytest.raises(InputError, match=r"^speed trace time_s\[1\] = 0.0: must be greater than "
+                                         r"time_s\[0\] = 0.0 \(times must increase strictly\)$"):
         SpeedTrace([0.0, 0.0], [1.0, 1.0])
-    with pytest.raises(InputError, match="equal length"):
+    with pytest.raises(InputError, match=r"^speed trace speed_m_per_s length = 2: must equal the 3 "
+                                         r"samples of time_s$"):
         SpeedTrace([0.0, 1.0, 2.0], [1.0, 1.0])
+    with pytest.raises(InputError, match=r"^speed trace speed_m_per_s\[0\] = nan: must be finite$"):
+        SpeedTrace([0.0, 1.0], [float("nan"), 1.0])
 
 
 def test_speed_trace_shorter_than_the_requested_times(models):

@@ -42,7 +42,7 @@ from regensus.excitation.cycle_data import (
     read_cycle_csv,
 )
 
-__all__ = ["DrivingCycle", "builtin_cycle_names", "load_cycle"]
+__all__ = ["DrivingCycle", "builtin_cycle_names", "check_speed_samples", "load_cycle"]
 
 _PathLike = Union[str, "os.PathLike[str]"]
 
@@ -56,6 +56,51 @@ def _readonly_float_array(values, what: str) -> np.ndarray:
         raise InputError(f"{what} shape = {array.shape}: must be one-dimensional")
     array.setflags(write=False)
     return array
+
+
+def check_speed_samples(time_s, speed_m_per_s, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """The samples of a speed trace, checked, as read-only float copies.
+
+    Parameters
+    ----------
+    time_s : array_like of float, shape (n,)
+        Sample times [s]: finite, strictly increasing, ``n >= 2``.
+    speed_m_per_s : array_like of float, shape (n,)
+        Speeds at those times [m/s]: finite and >= 0.
+    what : str
+        What the samples belong to, starting each error message (``"cycle 'NEDC'"``,
+        ``"speed trace"``).
+
+    Returns
+    -------
+    time_s, speed_m_per_s : numpy.ndarray
+        Read-only copies.
+
+    Raises
+    ------
+    regensus.errors.InputError
+        If a sample breaks a rule; the message names the first offending sample.
+    """
+    time_s = _readonly_float_array(time_s, f"{what} time_s")
+    speed = _readonly_float_array(speed_m_per_s, f"{what} speed_m_per_s")
+    if time_s.size != speed.size:
+        raise InputError(f"{what} speed_m_per_s length = {speed.size}: must equal the "
+                         f"{time_s.size} samples of time_s")
+    if time_s.size < 2:
+        raise InputError(f"{what} samples = {time_s.size}: must be at least two")
+    for name, array in (("time_s", time_s), ("speed_m_per_s", speed)):
+        bad = np.flatnonzero(~np.isfinite(array))
+        if bad.size:
+            raise checks.invalid(f"{what} {name}[{bad[0]}]", array[bad[0]], "must be finite")
+    bad = np.flatnonzero(np.diff(time_s) <= 0.0)
+    if bad.size:
+        i = bad[0] + 1
+        raise checks.invalid(f"{what} time_s[{i}]", time_s[i], f"must be greater than time_s[{i - 1}] "
+                             f"= {checks.format_value(time_s[i - 1])} (times must increase strictly)")
+    bad = np.flatnonzero(speed < 0.0)
+    if bad.size:
+        raise checks.invalid(f"{what} speed_m_per_s[{bad[0]}]", speed[bad[0]], "must be >= 0")
+    return time_s, speed
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,37 +144,8 @@ class DrivingCycle:
             raise checks.invalid("cycle name", self.name, "must be a non-empty string")
         if not isinstance(self.source, str):
             raise checks.invalid(f"cycle {self.name!r} source", self.source, "must be a string")
-        time_s = _readonly_float_array(self.time_s, f"cycle {self.name!r} time_s")
-        speed = _readonly_float_array(self.speed_m_per_s, f"cycle {self.name!r} speed_m_per_s")
-        if time_s.size != speed.size:
-            raise InputError(
-                f"cycle {self.name!r} speed_m_per_s length = {speed.size}: must equal the "
-                f"{time_s.size} samples of time_s"
-            )
-        if time_s.size < 2:
-            raise InputError(
-                f"cycle {self.name!r} samples = {time_s.size}: must be at least two"
-            )
-        for what, array in (("time_s", time_s), ("speed_m_per_s", speed)):
-            bad = np.flatnonzero(~np.isfinite(array))
-            if bad.size:
-                raise InputError(
-                    f"cycle {self.name!r} {what}[{bad[0]}] = {array[bad[0]]!r}: must be finite"
-                )
+        time_s, speed = check_speed_samples(self.time_s, self.speed_m_per_s, f"cycle {self.name!r}")
         step = np.diff(time_s)
-        bad = np.flatnonzero(step <= 0.0)
-        if bad.size:
-            i = bad[0] + 1
-            raise InputError(
-                f"cycle {self.name!r} time_s[{i}] = {time_s[i]!r}: must be greater than "
-                f"time_s[{i - 1}] = {time_s[i - 1]!r} (times must increase strictly)"
-            )
-        bad = np.flatnonzero(speed < 0.0)
-        if bad.size:
-            raise InputError(
-                f"cycle {self.name!r} speed_m_per_s[{bad[0]}] = {speed[bad[0]]!r}: "
-                "must be >= 0"
-            )
         # Trapezoids are exact for a speed linear between samples.
         position = np.concatenate(([0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * step)))
         position.setflags(write=False)

@@ -17,7 +17,7 @@ import numpy as np
 
 from regensus import checks
 from regensus.errors import InputError
-from regensus.excitation.cycles import DrivingCycle
+from regensus.excitation.cycles import DrivingCycle, check_speed_samples
 
 __all__ = ["ConstantSpeed", "SpeedProfile", "SpeedTrace", "as_speed_profile"]
 
@@ -114,20 +114,7 @@ class SpeedTrace:
     speed_m_per_s: np.ndarray
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.time_s, dtype=float)
-        v = np.asarray(self.speed_m_per_s, dtype=float)
-        if t.ndim != 1 or v.shape != t.shape:
-            raise InputError(f"speed trace speed_m_per_s shape = {v.shape}: must equal time_s "
-                             f"shape {t.shape} (1-D arrays of equal length)")
-        if t.size < 2:
-            raise InputError(f"speed trace samples = {t.size}: must be at least two")
-        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-            raise checks.invalid("speed trace time_s", t, "must be finite and strictly increasing")
-        bad = np.flatnonzero(~np.isfinite(v) | (v < 0))
-        if bad.size:
-            k = int(bad[0])
-            raise InputError(f"speed trace speed_m_per_s[{k}] = {float(v[k])!r}: speeds must be "
-                             f"finite and >= 0 (at t = {float(t[k])!r} s)")
+        t, v = check_speed_samples(self.time_s, self.speed_m_per_s, "speed trace")
         object.__setattr__(self, "time_s", t)
         object.__setattr__(self, "speed_m_per_s", v)
         # The piecewise-linear arithmetic (speed, exact distance) is the driving cycle's.
