@@ -28,3 +28,11 @@ def reproduce_run(tmp_path_factory) -> ReproduceRun:
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
         code = main(["reproduce", "--out", str(out), "--realizations", "2", "--seed", "1", "--quiet"])
     return ReproduceRun(out, code, stdout.getvalue(), stderr.getvalue())
+
+
+@pytest.fixture(scope="session")
+def models():
+    """The paper's models with the paper's parameters, by name (frozen, so safely shared)."""
+    from regensus.model.assembly import MODEL_NAMES, build_model
+
+    return {name: build_model(name) for name in MODEL_NAMES}

@@ -17,7 +17,7 @@ from scipy.interpolate import CubicHermiteSpline
 
 from regensus.excitation.cycles import load_cycle
 from regensus.errors import InputError
-from regensus.model.assembly import MODEL_NAMES, build_model
+from regensus.model.assembly import MODEL_NAMES
 from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.excitation.profiles import RoadProfile, generate_road
 from regensus.excitation.sine_road import SineRoad
@@ -33,11 +33,6 @@ from regensus.excitation.wheel_inputs import (
 
 SINE = SineRoad(0.03, 1.0)
 WHEELBASE = 3.2
-
-
-@pytest.fixture(scope="module")
-def models():
-    return {name: build_model(name) for name in MODEL_NAMES}
 
 
 @pytest.fixture(scope="module")

@@ -35,11 +35,6 @@ CLASS_C = RoadSpectrum.from_class("C")
 PEAKS_HZ = (0.8, 1.1, 1.3, 1.5, 2.0, 7.0, 8.6, 10.0)
 
 
-@pytest.fixture(scope="module")
-def models():
-    return {name: build_model(name) for name in MODELS}
-
-
 def with_rear_delay(half, delay_m: float):
     """The half model with only its rear wheel's road delay changed (dynamics untouched)."""
     front, rear = half.corners

@@ -42,11 +42,6 @@ SETTLE_S = 12.0  # slowest decay rate ~0.72 1/s: the start-up envelope is ~2e-4 
 
 
 @pytest.fixture(scope="module")
-def models():
-    return {name: build_model(name) for name in MODEL_NAMES}
-
-
-@pytest.fixture(scope="module")
 def random_road_one_track():
     return generate_road(RoadSpectrum.from_class("C"), 400.0, 0.05, rng=7)
 
