@@ -1,13 +1,15 @@
-"""Propagation of the exact FOH step map over a chunk of samples, in compiled code.
+"""Propagation of the exact FOH step map over a chunk of samples.
 
-Two paths give the same numbers to rounding:
+There is no compiled code of this package's own: the work is done by NumPy matrix
+products and SciPy's filter. Two paths give the same numbers to rounding:
 
 * ``"modal"``: ``A`` is diagonalised (one of each complex-conjugate pair kept), the FOH
   forcing is projected on the modes with one matrix product per chunk and each mode's
   first-order recursion ``z_{k+1} = lambda z_k + f_k`` runs in :func:`scipy.signal.lfilter`.
 * ``"blocked"``: the plain exact recursion, evaluated block-wise (all blocks advance
   together in a short loop over the position inside a block, then the block start states
-  are chained). Used when the eigenvectors are ill-conditioned or ``A`` is defective.
+  are chained), a Python loop over NumPy products. Used when the eigenvectors are
+  ill-conditioned or ``A`` is defective.
 """
 
 from __future__ import annotations

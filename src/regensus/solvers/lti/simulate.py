@@ -2,8 +2,9 @@
 
 :class:`LTISimulator` discretizes once (:mod:`~regensus.solvers.lti.discretize`) and then
 runs any number of inputs: each run streams its input in chunks
-(:mod:`~regensus.solvers.lti.stream`), advances the state over every chunk in compiled code
-(:mod:`~regensus.solvers.lti.propagate`) and, when asked, accumulates the exact integrals of
+(:mod:`~regensus.solvers.lti.stream`), advances the state over every chunk
+(:mod:`~regensus.solvers.lti.propagate`: NumPy products and :func:`scipy.signal.lfilter`
+on the modal path, a blocked Python loop over NumPy products otherwise) and, when asked, accumulates the exact integrals of
 quadratic forms (:mod:`~regensus.solvers.lti.moments`).
 """
 
