@@ -38,9 +38,9 @@ def test_baseline_tables():
     assert h.loss_damping_n_s_per_m == 100.0
     assert (h.coil_resistance_ohm, h.load_resistance_ohm, h.coil_inductance_h, h.gear_ratio) == \
         (10.0, 10.0, 9.4e-5, 22.6)
-    with pytest.raises(ParameterError, match="only preset is 'baseline'"):
+    with pytest.raises(ParameterError, match=r"vehicle preset = 'sport': must be one of baseline"):
         VehicleParameters.preset("sport")
-    with pytest.raises(ParameterError, match="only preset is 'arm-teeth'"):
+    with pytest.raises(ParameterError, match=r"harvester preset = 'ball-screw': must be one of arm-teeth"):
         HarvesterParameters.preset("ball-screw")
 
 
@@ -108,7 +108,7 @@ def test_cog_positions(position, lf, lb, ll, lr):
 
 def test_cog_position_names():
     assert set(COG_POSITIONS) == {"centre", "a", "b", "c"}
-    with pytest.raises(ParameterError, match=r"cog = 'd'.*centre, a, b, c"):
+    with pytest.raises(ParameterError, match=r"cog = 'd': must be one of centre, a, b, c"):
         VehicleParameters().with_cog("d")
 
 
@@ -218,12 +218,13 @@ def test_unknown_key_suggests_nearest():
     with pytest.raises(ParameterError) as info:
         HarvesterParameters().with_values(flywheel_inertia=1e-3)
     message = str(info.value)
-    assert "harvester.flywheel_inertia" in message
-    assert "did you mean 'flywheel_inertia_kg_m2'" in message
-    with pytest.raises(ParameterError, match=r"vehicle\.body_mass.*did you mean 'body_mass_kg'"):
+    assert message == ("parameter = 'harvester.flywheel_inertia': must be a known harvester "
+                       "parameter (did you mean 'harvester.flywheel_inertia_kg_m2'?)")
+    with pytest.raises(ParameterError,
+                       match=r"^--set = 'vehicle\.body_mass': .*did you mean 'vehicle\.body_mass_kg'"):
         ParameterSet().with_assignments(["vehicle.body_mass=1000"])
     # Nothing close: the valid keys are listed.
-    with pytest.raises(ParameterError, match=r"vehicle\.zzz; valid keys: body_mass_kg"):
+    with pytest.raises(ParameterError, match=r"'vehicle\.zzz': must be a known vehicle parameter: vehicle\.<one of body_mass_kg"):
         VehicleParameters().with_values(zzz=1)
 
 
@@ -244,13 +245,13 @@ def test_with_assignments_in_order():
 
 
 @pytest.mark.parametrize("text,match", [
-    ("harvester.load_resistance_ohm", "must be section.key=value"),
-    ("harvester.load_resistance_ohm=", "must be section.key=value"),
-    ("load_resistance_ohm=20", "section 'vehicle' or 'harvester'"),
-    ("vehicel.body_mass_kg=1", "section 'vehicle' or 'harvester'"),
-    ("harvester.load_resistanse_ohm=20", "did you mean 'load_resistance_ohm'"),
-    ("vehicle.body_mass_kg=0", r"--set vehicle\.body_mass_kg=0: vehicle\.body_mass_kg = 0\.0"),
-    ("vehicle.body_mass_kg=abc", "must be a number"),
+    ("harvester.load_resistance_ohm", r"^--set = 'harvester\.load_resistance_ohm': must be written section\.key=value"),
+    ("harvester.load_resistance_ohm=", r"^--set = 'harvester\.load_resistance_ohm=': must be written section\.key=value"),
+    ("load_resistance_ohm=20", r"^--set = 'load_resistance_ohm': must be written .* section vehicle or harvester"),
+    ("vehicel.body_mass_kg=1", r"^--set = 'vehicel\.body_mass_kg': .*section vehicle or harvester"),
+    ("harvester.load_resistanse_ohm=20", r"^--set = 'harvester\.load_resistanse_ohm': .*did you mean 'harvester\.load_resistance_ohm'"),
+    ("vehicle.body_mass_kg=0", r"^--set vehicle\.body_mass_kg = 0\.0: must be a finite number > 0$"),
+    ("vehicle.body_mass_kg=abc", r"^--set vehicle\.body_mass_kg = 'abc': must be a number$"),
 ])
 def test_bad_assignments(text, match):
     with pytest.raises(ParameterError, match=match):
@@ -318,26 +319,26 @@ def test_toml_file_with_both_sections(tmp_path):
 def test_toml_errors(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[vehicle\nbody_mass_kg = 1\n")
-    with pytest.raises(DataFileError, match="not valid TOML"):
+    with pytest.raises(DataFileError, match=r"^vehicle file = '.*bad\.toml': must be valid TOML \("):
         ParameterSet.from_toml(bad)
-    with pytest.raises(DataFileError, match="file not found"):
+    with pytest.raises(DataFileError, match=r"^vehicle file = '.*missing\.toml': must exist$"):
         ParameterSet.from_toml(tmp_path / "missing.toml")
-    with pytest.raises(DataFileError, match="is a directory"):
+    with pytest.raises(DataFileError, match=r"^vehicle file = '.*': must be a TOML file \(it is a directory\)$"):
         ParameterSet.from_toml(tmp_path)
     wrong_section = write_toml(tmp_path / "h.toml", "harvester", {"gear_ratio": 20.0})
-    with pytest.raises(DataFileError, match=r"no \[vehicle\] section \(found: harvester\)"):
+    with pytest.raises(DataFileError, match=r"^vehicle file = '.*h\.toml': must hold a \[vehicle\] section \(found \[harvester\]\)$"):
         ParameterSet.from_toml(wrong_section)
     typo = write_toml(tmp_path / "typo.toml", "vehicel", {"body_mass_kg": 1.0})
     typo.write_text(typo.read_text() + "[vehicle]\n")
-    with pytest.raises(DataFileError, match=r"unknown section \[vehicel\]; did you mean \[vehicle\]"):
+    with pytest.raises(DataFileError, match=r"^vehicle file .*typo\.toml, section = 'vehicel': must be a known section \(did you mean 'vehicle'\?\)$"):
         ParameterSet.from_toml(typo)
     unknown_key = write_toml(tmp_path / "k.toml", "vehicle", {"wheel_mass": 40.0})
-    with pytest.raises(ParameterError, match=r"k\.toml: unknown parameter vehicle\.wheel_mass; did you mean 'wheel_mass_kg'"):
+    with pytest.raises(ParameterError, match=r"^vehicle file .*k\.toml, parameter = 'vehicle\.wheel_mass': .*did you mean 'vehicle\.wheel_mass_kg'"):
         ParameterSet.from_toml(unknown_key)
     negative = write_toml(tmp_path / "n.toml", "vehicle", {"wheel_mass_kg": -40.0})
-    with pytest.raises(ParameterError, match=r"n\.toml: vehicle\.wheel_mass_kg = -40\.0"):
+    with pytest.raises(ParameterError, match=r"^vehicle file .*n\.toml, vehicle\.wheel_mass_kg = -40\.0: must be a finite number > 0$"):
         ParameterSet.from_toml(negative)
     not_table = tmp_path / "nt.toml"
     not_table.write_text("vehicle = 3\n")
-    with pytest.raises(DataFileError, match="must be a table"):
+    with pytest.raises(DataFileError, match=r"^vehicle file .*nt\.toml, vehicle = 3: must be a table"):
         ParameterSet.from_toml(not_table)

@@ -16,14 +16,21 @@ always computed from the primary values, never typed in.
 from __future__ import annotations
 
 import dataclasses
-import difflib
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 from regensus import checks
 from regensus.errors import DataFileError, ParameterError
+from regensus.parameter_input import (
+    ParameterSection,
+    file_label,
+    invalid_file,
+    read_toml,
+    split_assignment,
+    unknown_name,
+    unknown_parameter,
+)
 
 __all__ = [
     "VehicleParameters",
@@ -41,89 +48,8 @@ __all__ = [
 EQ3_LOSS_DAMPING = "eq3"
 
 
-def _as_float(name: str, value: Any) -> float:
-    """A number, or a string that reads as one (TOML and ``--set`` values)."""
-    if isinstance(value, str):
-        try:
-            value = float(value)
-        except ValueError:
-            raise checks.invalid(name, value, "must be a number", ParameterError) from None
-    return checks.real(name, value, ParameterError)
-
-
-def _unknown_key(section: str, key: str, known: list[str]) -> ParameterError:
-    close = difflib.get_close_matches(key, known, n=1, cutoff=0.5)
-    hint = f"; did you mean {close[0]!r}?" if close else f"; valid keys: {', '.join(known)}"
-    return ParameterError(f"unknown parameter {section}.{key}{hint}")
-
-
-class _ParameterMixin:
-    """Shared constructors and setters of the two parameter dataclasses."""
-
-    SECTION: str = ""
-    # Keys whose value may be ``None`` (meaning "use the default rule").
-    _OPTIONAL: frozenset[str] = frozenset()
-    # Keys that also accept a keyword string.
-    _KEYWORDS: Mapping[str, tuple[str, ...]] = {}
-
-    @classmethod
-    def keys(cls) -> list[str]:
-        """Names of the parameters of this section, in declaration order."""
-        return [f.name for f in dataclasses.fields(cls)]  # type: ignore[arg-type]
-
-    @classmethod
-    def _coerce(cls, key: str, value: Any) -> Any:
-        name = f"{cls.SECTION}.{key}"
-        if value is None and key in cls._OPTIONAL:
-            return None
-        if isinstance(value, str) and key in cls._KEYWORDS:
-            word = value.strip().lower()
-            if word in cls._KEYWORDS[key]:
-                return word
-            try:
-                return float(word)
-            except ValueError:
-                allowed = " or ".join(repr(w) for w in cls._KEYWORDS[key])
-                raise ParameterError(f"{name} = {value!r}: must be a number or {allowed}") from None
-        return _as_float(name, value)
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any], base=None):
-        """Build from a mapping of parameter names to values.
-
-        Parameters
-        ----------
-        values : mapping
-            Parameter names (as in the TOML schema) to values. Missing names keep the value
-            of `base`.
-        base : instance, optional
-            Parameters to start from; default the built-in preset.
-
-        Raises
-        ------
-        ParameterError
-            On an unknown name (the nearest valid name is suggested) or an invalid value.
-        """
-        start = base if base is not None else cls.preset()  # type: ignore[attr-defined]
-        known = cls.keys()
-        changes = {}
-        for key, value in values.items():
-            if key not in known:
-                raise _unknown_key(cls.SECTION, key, known)
-            changes[key] = cls._coerce(key, value)
-        return dataclasses.replace(start, **changes)
-
-    def with_values(self, **changes: Any):
-        """Return a copy with some parameters changed (validated, unknown names rejected)."""
-        return type(self).from_dict(changes, base=self)
-
-    def to_dict(self) -> dict[str, Any]:
-        """Parameters as a plain dictionary (TOML schema names)."""
-        return dataclasses.asdict(self)  # type: ignore[call-overload]
-
-
 @dataclass(frozen=True)
-class VehicleParameters(_ParameterMixin):
+class VehicleParameters(ParameterSection):
     """Parameters of the whole vehicle (the paper's Table 1); every corner is identical.
 
     The quarter model carries a quarter of the body mass, the half model half the body mass
@@ -183,8 +109,7 @@ class VehicleParameters(_ParameterMixin):
     @classmethod
     def preset(cls, name: str = "baseline") -> "VehicleParameters":
         """The paper's baseline vehicle (Table 1); the only preset is ``"baseline"``."""
-        if name != "baseline":
-            raise ParameterError(f"vehicle preset {name!r}: unknown; the only preset is 'baseline'")
+        checks.one_of("vehicle preset", name, ("baseline",), ParameterError)
         return cls()
 
     @property
@@ -223,10 +148,7 @@ class VehicleParameters(_ParameterMixin):
         -------
         VehicleParameters
         """
-        key = position.strip().lower()
-        if key not in COG_POSITIONS:
-            raise ParameterError(
-                f"cog = {position!r}: unknown position; choose one of {', '.join(COG_POSITIONS)}")
+        key = checks.one_of("cog", position, COG_POSITIONS, ParameterError, case_sensitive=False)
         front_fraction, left_fraction = COG_POSITIONS[key]
         return dataclasses.replace(
             self,
@@ -278,7 +200,7 @@ class DerivedHarvester:
 
 
 @dataclass(frozen=True)
-class HarvesterParameters(_ParameterMixin):
+class HarvesterParameters(ParameterSection):
     """Parameters of one arm-teeth regenerative shock absorber (the paper's Table 2).
 
     Parameters
@@ -352,8 +274,7 @@ class HarvesterParameters(_ParameterMixin):
     @classmethod
     def preset(cls, name: str = "arm-teeth") -> "HarvesterParameters":
         """The paper's arm-teeth RSA (Table 2); the only preset is ``"arm-teeth"``."""
-        if name != "arm-teeth":
-            raise ParameterError(f"harvester preset {name!r}: unknown; the only preset is 'arm-teeth'")
+        checks.one_of("harvester preset", name, ("arm-teeth",), ParameterError)
         return cls()
 
     def derived(self) -> DerivedHarvester:
@@ -429,14 +350,15 @@ class ParameterSet:
         for path, expected in ((vehicle_file, "vehicle"), (harvester_file, "harvester")):
             if path is None:
                 continue
-            data = _read_toml(Path(path))
+            data = read_toml(path, expected)
             if expected not in data:
-                raise DataFileError(f"{path}: no [{expected}] section (found: "
-                                    f"{', '.join(sorted(data)) or 'nothing'})")
-            params = params.updated(data, source=str(path))
+                found = ", ".join(f"[{name}]" for name in sorted(data)) or "nothing"
+                raise invalid_file(f"{expected} file", path,
+                                   f"must hold a [{expected}] section (found {found})")
+            params = params.updated(data, source=file_label(expected, path))
         return params
 
-    def updated(self, data: Mapping[str, Any], source: str = "parameters") -> "ParameterSet":
+    def updated(self, data: Mapping[str, Any], source: str = "") -> "ParameterSet":
         """Copy with values from a ``{"vehicle": {...}, "harvester": {...}}`` mapping.
 
         Parameters
@@ -444,8 +366,9 @@ class ParameterSet:
         data : mapping
             Section name to a mapping of keys to values.
         source : str, optional
-            What the values came from (a file name, ``--set ...``), put before an error
-            message; default ``"parameters"`` (no prefix).
+            What the values came from (``"vehicle file v.toml"``), put before the name in
+            an error message (``vehicle file v.toml, vehicle.wheel_mass_kg = -1.0: ...``);
+            default none.
 
         Returns
         -------
@@ -453,22 +376,22 @@ class ParameterSet:
         """
         vehicle, harvester = self.vehicle, self.harvester
         for section, values in data.items():
+            where = f"{source}, " if source else ""
             if section not in self._SECTIONS:
-                close = difflib.get_close_matches(section, self._SECTIONS, n=1)
-                hint = f"; did you mean [{close[0]}]?" if close else ""
-                raise DataFileError(f"{source}: unknown section [{section}]{hint} "
-                                    f"(valid: [vehicle], [harvester])")
+                raise unknown_name(f"{where}section", section, "section", self._SECTIONS,
+                                   DataFileError)
             if not isinstance(values, Mapping):
-                raise DataFileError(f"{source}: {section} must be a table of key = value pairs")
+                raise checks.invalid(f"{where}{section}", values,
+                                     "must be a table of key = value pairs", DataFileError)
             try:
                 if section == "vehicle":
                     vehicle = VehicleParameters.from_dict(values, base=vehicle)
                 else:
                     harvester = HarvesterParameters.from_dict(values, base=harvester)
             except ParameterError as exc:
-                if source == "parameters":
+                if not source:
                     raise
-                raise ParameterError(f"{source}: {exc}") from None
+                raise ParameterError(f"{where}{exc}") from None
         return ParameterSet(vehicle, harvester)
 
     def with_assignments(self, assignments: list[str] | tuple[str, ...]) -> "ParameterSet":
@@ -486,7 +409,10 @@ class ParameterSet:
         params = self
         for text in assignments:
             section, key, value = parse_assignment(text)
-            params = params.updated({section: {key: value}}, source=f"--set {text}")
+            try:
+                params = params.updated({section: {key: value}})
+            except ParameterError as exc:  # the message already names the parameter
+                raise ParameterError(f"--set {exc}") from None
         return params
 
     def get(self, dotted: str) -> Any:
@@ -496,12 +422,23 @@ class ParameterSet:
         ----------
         dotted : str
             A dotted parameter name, e.g. ``"vehicle.body_mass_kg"``.
+
+        Returns
+        -------
+        float or str or None
         """
         section, key = split_dotted(dotted)
         return getattr(getattr(self, section), key)
 
     def to_dict(self) -> dict[str, Any]:
-        """Resolved parameters and derived values as plain data."""
+        """Resolved parameters and derived values as plain data.
+
+        Returns
+        -------
+        dict
+            ``{"vehicle": ..., "harvester": ..., "derived": ...}``; the COG distances are
+            resolved to numbers.
+        """
         derived = dataclasses.asdict(self.harvester.derived())
         vehicle = self.vehicle.to_dict()
         vehicle["cog_to_front_axle_m"] = self.vehicle.front_distance_m
@@ -509,13 +446,16 @@ class ParameterSet:
         return {"vehicle": vehicle, "harvester": self.harvester.to_dict(), "derived": derived}
 
 
-def split_dotted(dotted: str) -> tuple[str, str]:
+def split_dotted(dotted: str, name: str = "parameter") -> tuple[str, str]:
     """Split a dotted parameter name ``section.key`` into its parts, checking both.
 
     Parameters
     ----------
     dotted : str
         For example ``"harvester.flywheel_inertia_kg_m2"``.
+    name : str, optional
+        What the dotted name was given as, the ``NAME`` of an error message; default
+        ``"parameter"``.
 
     Returns
     -------
@@ -529,11 +469,11 @@ def split_dotted(dotted: str) -> tuple[str, str]:
     """
     section, _, key = dotted.partition(".")
     if section not in ParameterSet._SECTIONS or not key:
-        raise ParameterError(f"parameter {dotted!r}: must be written section.key with section "
-                             f"'vehicle' or 'harvester' (e.g. harvester.flywheel_inertia_kg_m2)")
+        raise checks.invalid(name, dotted, "must be written section.key with section vehicle or "
+                             "harvester, e.g. harvester.flywheel_inertia_kg_m2", ParameterError)
     known = (VehicleParameters if section == "vehicle" else HarvesterParameters).keys()
     if key not in known:
-        raise _unknown_key(section, key, known)
+        raise unknown_parameter(section, key, known, label=name)
     return section, key
 
 
@@ -556,28 +496,9 @@ def parse_assignment(text: str) -> tuple[str, str, str]:
         If there is no ``=``, the section is not ``vehicle``/``harvester`` or the key is
         unknown.
     """
-    name, sep, value = text.partition("=")
-    if not sep or not value.strip():
-        raise ParameterError(f"--set {text!r}: must be section.key=value, "
-                             f"e.g. harvester.load_resistance_ohm=20")
-    section, key = split_dotted(name.strip())
-    return section, key, value.strip()
-
-
-def _read_toml(path: Path) -> dict[str, Any]:
-    try:
-        # utf-8-sig: a byte-order mark, as some editors write, is not an error.
-        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
-    except UnicodeDecodeError:
-        raise DataFileError(f"{path}: not UTF-8 text") from None
-    except FileNotFoundError:
-        raise DataFileError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise DataFileError(f"{path}: is a directory, expected a TOML file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise DataFileError(f"{path}: not valid TOML ({exc})") from None
-    except OSError as exc:
-        raise DataFileError(f"{path}: cannot be read ({exc.strerror})") from None
+    name, value = split_assignment(text)
+    section, key = split_dotted(name, name="--set")
+    return section, key, value
 
 
 def load_parameters(vehicle_file: str | Path | None = None,

@@ -1,0 +1,304 @@
+"""Reading parameters: TOML files, ``--set`` assignments, values given as text.
+
+This module holds the reading machinery: the text forms (a TOML file, ``section.key=value``),
+the base class :class:`ParameterSection` that turns a mapping of names to values into a
+parameter dataclass, and the messages for all of it. What the parameters are, their
+presets and valid ranges live in :mod:`regensus.parameters`, which builds on this module.
+File errors name the file in the one message style (see :mod:`regensus.checks`)::
+
+    vehicle file = 'v.toml': must exist
+    vehicle file v.toml, vehicle.wheel_mass_kg = -1.0: must be a finite number > 0
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import tomllib
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from regensus import checks
+from regensus.errors import DataFileError, ParameterError
+
+__all__ = [
+    "ParameterSection",
+    "invalid_file",
+    "file_label",
+    "read_toml",
+    "split_assignment",
+    "unknown_name",
+    "unknown_parameter",
+]
+
+#: How an assignment is written, shown when one is malformed.
+ASSIGNMENT_FORM = "must be written section.key=value, e.g. harvester.load_resistance_ohm=20"
+
+
+def file_label(kind: str, path: str | Path) -> str:
+    """The ``NAME`` part naming something inside a parameter file: ``vehicle file v.toml``.
+
+    Parameters
+    ----------
+    kind : str
+        ``"vehicle"`` or ``"harvester"``.
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    str
+    """
+    return f"{kind} file {path}"
+
+
+def invalid_file(name: str, path: str | Path, rule: str, error=DataFileError):
+    """``NAME = 'path': RULE`` for a file that cannot be used, the path shown in full.
+
+    :func:`regensus.checks.invalid` would shorten a long path; a user needs all of it.
+
+    Parameters
+    ----------
+    name : str
+        What the file is ("vehicle file", "cycle file").
+    path : str or path-like
+        The file.
+    rule : str
+        What a usable file looks like ("must exist").
+    error : type, optional
+        Exception class, default :class:`~regensus.errors.DataFileError`.
+
+    Returns
+    -------
+    RegensusError
+        For the caller to ``raise``.
+    """
+    return error(f"{name} = {str(path)!r}: {rule}")
+
+
+def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
+    """The tables of a TOML file (a UTF-8 byte-order mark is accepted).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    kind : str
+        What the file holds (``"vehicle"``, ``"harvester"``), for the messages.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    DataFileError
+        ``vehicle file = 'v.toml': must exist`` and the like: missing, a directory, not
+        UTF-8, not valid TOML or unreadable.
+    """
+    name = f"{kind} file"
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+    except UnicodeDecodeError:
+        raise invalid_file(name, path, "must be UTF-8 text") from None
+    except FileNotFoundError:
+        raise invalid_file(name, path, "must exist") from None
+    except IsADirectoryError:
+        raise invalid_file(name, path, "must be a TOML file (it is a directory)") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise invalid_file(name, path, f"must be valid TOML ({exc})") from None
+    except OSError as exc:
+        raise invalid_file(name, path, f"must be readable ({exc.strerror})") from None
+
+
+def split_assignment(text: str) -> tuple[str, str]:
+    """Split ``name=value`` (the CLI's ``--set``) into the stripped name and value.
+
+    Parameters
+    ----------
+    text : str
+        The assignment as typed.
+
+    Returns
+    -------
+    tuple of str
+        ``(name, value)``, the value still as text.
+
+    Raises
+    ------
+    ParameterError
+        ``--set = 'x': must be written section.key=value, ...`` without ``=`` or a value.
+    """
+    name, sep, value = text.partition("=")
+    if not sep or not value.strip() or not name.strip():
+        raise checks.invalid("--set", text, ASSIGNMENT_FORM, ParameterError)
+    return name.strip(), value.strip()
+
+
+def unknown_name(label: str, value: str, kind: str, known: Sequence[str],
+                 error: type[ParameterError] | type[DataFileError] = ParameterError):
+    """The error for a parameter or section name not among `known`, suggesting the nearest.
+
+    Parameters
+    ----------
+    label : str
+        The ``NAME`` part (``"parameter"``, ``"--set"``, ``"vehicle file v.toml, section"``).
+    value : str
+        The name given.
+    kind : str
+        What the valid names are ("vehicle parameter", "section").
+    known : sequence of str
+        The valid names.
+    error : type, optional
+        Exception class, default :class:`~regensus.errors.ParameterError`.
+
+    Returns
+    -------
+    RegensusError
+        For the caller to ``raise``.
+    """
+    close = difflib.get_close_matches(value, list(known), n=1, cutoff=0.5)
+    if close:
+        rule = f"must be a known {kind} (did you mean {close[0]!r}?)"
+    else:
+        rule = f"must be a known {kind}: one of {', '.join(known)}"
+    return checks.invalid(label, value, rule, error)
+
+
+def _as_float(name: str, value: Any) -> float:
+    """A number, or a string that reads as one (TOML and ``--set`` values)."""
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise checks.invalid(name, value, "must be a number", ParameterError) from None
+    return checks.real(name, value, ParameterError)
+
+
+def unknown_parameter(section: str, key: str, known: Sequence[str], label: str = "parameter"):
+    """The error for `key` not being a parameter of `section`.
+
+    Parameters
+    ----------
+    section : str
+        ``"vehicle"`` or ``"harvester"``.
+    key : str
+        The key given.
+    known : sequence of str
+        The section's keys.
+    label : str, optional
+        The ``NAME`` part, default ``"parameter"`` (``"--set"`` for an assignment).
+
+    Returns
+    -------
+    ParameterError
+        ``parameter = 'vehicle.nope': must be a known vehicle parameter ...``.
+    """
+    close = difflib.get_close_matches(key, list(known), n=1, cutoff=0.5)
+    if close:
+        rule = f"must be a known {section} parameter (did you mean '{section}.{close[0]}'?)"
+    else:
+        rule = f"must be a known {section} parameter: {section}.<one of {', '.join(known)}>"
+    return checks.invalid(label, f"{section}.{key}", rule, ParameterError)
+
+
+class ParameterSection:
+    """Base of the parameter dataclasses of one TOML section: reading and changing values.
+
+    A subclass is a frozen dataclass that sets ``SECTION`` (its TOML section name) and
+    defines ``preset()``; it may list keys that accept ``None`` in ``_OPTIONAL`` and keys
+    that accept keyword strings in ``_KEYWORDS``. Values given as text (TOML strings,
+    ``--set``) are read as numbers here; the subclass's ``__post_init__`` checks ranges.
+    """
+
+    SECTION: str = ""
+    # Keys whose value may be ``None`` (meaning "use the default rule").
+    _OPTIONAL: frozenset[str] = frozenset()
+    # Keys that also accept a keyword string.
+    _KEYWORDS: Mapping[str, tuple[str, ...]] = {}
+
+    @classmethod
+    def keys(cls) -> list[str]:
+        """Names of the parameters of this section, in declaration order.
+
+        Returns
+        -------
+        list of str
+        """
+        return [f.name for f in dataclasses.fields(cls)]  # type: ignore[arg-type]
+
+    @classmethod
+    def _coerce(cls, key: str, value: Any) -> Any:
+        name = f"{cls.SECTION}.{key}"
+        if value is None and key in cls._OPTIONAL:
+            return None
+        if isinstance(value, str) and key in cls._KEYWORDS:
+            word = value.strip().lower()
+            if word in cls._KEYWORDS[key]:
+                return word
+            try:
+                return float(word)
+            except ValueError:
+                allowed = " or ".join(repr(w) for w in cls._KEYWORDS[key])
+                raise ParameterError(f"{name} = {value!r}: must be a number or {allowed}") from None
+        return _as_float(name, value)
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any], base=None):
+        """Build from a mapping of parameter names to values.
+
+        Parameters
+        ----------
+        values : mapping
+            Parameter names (as in the TOML schema) to values. Missing names keep the value
+            of `base`.
+        base : instance, optional
+            Parameters to start from; default the built-in preset.
+
+        Returns
+        -------
+        instance of the same class
+
+        Raises
+        ------
+        ParameterError
+            On an unknown name (the nearest valid name is suggested) or an invalid value.
+        """
+        start = base if base is not None else cls.preset()  # type: ignore[attr-defined]
+        known = cls.keys()
+        changes = {}
+        for key, value in values.items():
+            if key not in known:
+                raise unknown_parameter(cls.SECTION, key, known)
+            changes[key] = cls._coerce(key, value)
+        return dataclasses.replace(start, **changes)
+
+    def with_values(self, **changes: Any):
+        """Return a copy with some parameters changed (validated, unknown names rejected).
+
+        Parameters
+        ----------
+        **changes : float or str or None
+            Parameter names (as in the TOML schema) to new values.
+
+        Returns
+        -------
+        instance of the same class
+
+        Raises
+        ------
+        ParameterError
+            On an unknown name or an invalid value.
+        """
+        return type(self).from_dict(changes, base=self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Parameters as a plain dictionary (TOML schema names).
+
+        Returns
+        -------
+        dict
+        """
+        return dataclasses.asdict(self)  # type: ignore[call-overload]
