@@ -17,10 +17,9 @@ import numpy as np
 from scipy import stats
 
 from regensus import checks
-from regensus.errors import InputError
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
-           "check_confidence", "run_realizations", "default_workers"]
+           "check_confidence", "check_seed", "run_realizations", "default_workers"]
 
 
 @dataclass(frozen=True)
@@ -64,9 +63,24 @@ def check_realizations(n, minimum: int = 2) -> int:
     int
     """
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
-        raise InputError(f"realizations = {n!r}: must be an integer >= {minimum} "
-                         f"(a confidence interval needs at least two)")
+        why = " (a confidence interval needs at least two)" if minimum == 2 else ""
+        raise checks.invalid("realizations", n, f"must be an integer >= {minimum}{why}")
     return int(n)
+
+
+def check_seed(seed) -> int:
+    """Validate the seed of a Monte Carlo run: a non-negative integer.
+
+    Parameters
+    ----------
+    seed : int
+        The seed (a Python or NumPy integer, not a float).
+
+    Returns
+    -------
+    int
+    """
+    return checks.integer("seed", seed, minimum=0)
 
 
 def check_confidence(confidence) -> float:
@@ -125,9 +139,7 @@ def realization_seeds(seed: int, n: int) -> list[np.random.SeedSequence]:
     list of numpy.random.SeedSequence
         ``SeedSequence(seed).spawn(n)``.
     """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError(f"seed = {seed!r}: must be a non-negative integer")
-    return np.random.SeedSequence(int(seed)).spawn(int(n))
+    return np.random.SeedSequence(check_seed(seed)).spawn(int(n))
 
 
 def default_workers() -> int:

@@ -25,7 +25,7 @@ from regensus.errors import InputError
 from regensus.excitation.cycle_data import canonical_cycle_name
 from regensus.excitation.cycles import DrivingCycle, load_cycle
 from regensus.excitation.iso8608 import RoadSpectrum, road_class_letter
-from regensus.studies.montecarlo import check_confidence, check_realizations
+from regensus.studies.montecarlo import check_confidence, check_realizations, check_seed
 
 __all__ = ["COHERENCE_MODELS", "DEFAULT_DURATION_S", "DriveSpec", "MonteCarloSpec", "RoadSpec"]
 
@@ -189,8 +189,10 @@ class DriveSpec:
         :data:`DEFAULT_DURATION_S` (60 s). Must be None for a cycle (it sets its duration).
     cycle : str or DrivingCycle, optional
         A built-in cycle name (NEDC, HWFET, UDDS, FTP-75; stored in its canonical
-        spelling), the path of a CSV cycle file (read where the study runs), or a
-        :class:`~regensus.excitation.cycles.DrivingCycle` (its samples travel with the spec).
+        spelling and loaded when first driven), the path of a CSV cycle file (read once,
+        when the spec is made, to check it; the samples read then travel with the spec), or
+        a :class:`~regensus.excitation.cycles.DrivingCycle` (its samples travel with the
+        spec).
     step_s : float, optional
         Simulation step [s], > 0. Default None: the study's default
         (:func:`regensus.studies.drive.default_step_s`).
@@ -213,9 +215,12 @@ class DriveSpec:
     transient_tolerance: float = 1e-6
 
     def __post_init__(self) -> None:
-        if (self.speed_m_per_s is None) == (self.cycle is None):
-            raise checks.invalid("cycle", self.cycle, "give either a constant speed_m_per_s or "
-                                 "a cycle, exactly one of them")
+        if self.speed_m_per_s is None and self.cycle is None:
+            raise checks.invalid("cycle", None, "must be given when speed_m_per_s is not (a "
+                                 "drive is a constant speed or a cycle)")
+        if self.speed_m_per_s is not None and self.cycle is not None:
+            raise checks.invalid("cycle", self.cycle, "must be None when speed_m_per_s is "
+                                 "given (a drive is a constant speed or a cycle, not both)")
         if self.cycle is None:
             _set(self, "speed_m_per_s", checks.non_negative("speed_m_per_s", self.speed_m_per_s))
             duration = DEFAULT_DURATION_S if self.duration_s is None else self.duration_s
@@ -224,7 +229,11 @@ class DriveSpec:
             if self.duration_s is not None:
                 raise checks.invalid("duration_s", self.duration_s,
                                      "must be None for a cycle (the cycle sets the duration)")
-            _set(self, "cycle", _checked_cycle(self.cycle))
+            cycle, loaded = _checked_cycle(self.cycle)
+            _set(self, "cycle", cycle)
+            # Not a field: kept so the cycle is read once (compared, listed and serialized
+            # by `cycle` alone).
+            _set(self, "_loaded_cycle", loaded)
         if self.step_s is not None:
             _set(self, "step_s", checks.positive("step_s", self.step_s))
         _set(self, "transient_tolerance", checks.in_interval(
@@ -236,7 +245,7 @@ class DriveSpec:
         return self.cycle is not None
 
     def driving_cycle(self) -> DrivingCycle:
-        """The cycle this drive follows (loaded by name or from its file).
+        """The cycle this drive follows (a built-in one is loaded on the first call).
 
         Returns
         -------
@@ -244,7 +253,9 @@ class DriveSpec:
         """
         if self.cycle is None:
             raise checks.invalid("cycle", None, "must be given: this drive is a constant speed")
-        return load_cycle(self.cycle)
+        if self.__dict__.get("_loaded_cycle") is None:
+            _set(self, "_loaded_cycle", load_cycle(self.cycle))
+        return self.__dict__["_loaded_cycle"]
 
     def to_dict(self) -> dict:
         """The fields as a JSON-able dict; a DrivingCycle becomes its name, samples and source.
@@ -280,15 +291,19 @@ class DriveSpec:
         return _from_mapping(cls, data)
 
 
-def _checked_cycle(cycle: Any) -> str | DrivingCycle:
-    """A cycle that loads and moves: its canonical name, its path as text, or the cycle."""
+def _checked_cycle(cycle: Any) -> tuple[str | DrivingCycle, DrivingCycle | None]:
+    """A cycle that moves, as stored (canonical name, path as text, or the cycle), and the
+    cycle itself when it had to be read to be checked (None for a built-in name: every
+    built-in cycle moves, and loading it waits until it is driven)."""
+    if isinstance(cycle, str) and canonical_cycle_name(cycle) is not None:
+        return canonical_cycle_name(cycle), None
     loaded = load_cycle(cycle)
     if loaded.moving_time_s <= 0:
-        raise InputError(f"cycle = {checks.format_value(loaded.name)}: must move some time "
-                         "(the vehicle never moves, all its speeds are 0)")
+        raise checks.invalid("cycle", loaded.name, "must move some time (the vehicle never "
+                             "moves, all its speeds are 0)")
     if isinstance(cycle, DrivingCycle):
-        return cycle
-    return canonical_cycle_name(cycle) or os.fspath(cycle)
+        return cycle, cycle
+    return os.fspath(cycle), loaded
 
 
 @dataclass(frozen=True)
@@ -322,7 +337,7 @@ class MonteCarloSpec(_FieldsDict):
 
     def __post_init__(self) -> None:
         _set(self, "realizations", check_realizations(self.realizations))
-        _set(self, "seed", checks.integer("seed", self.seed, minimum=0))
+        _set(self, "seed", check_seed(self.seed))
         _set(self, "confidence", check_confidence(self.confidence))
         if self.workers is not None:
             _set(self, "workers", checks.integer("workers", self.workers, minimum=1))
