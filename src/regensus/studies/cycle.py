@@ -124,24 +124,19 @@ class CycleCase:
 class CycleStudy:
     """All cases of a cycle study, keyed by (road class, cycle name, model name).
 
+    The road classes, cycle names, tracks, realizations, seed and confidence are read from
+    the specifications and the cycles (properties of the same names).
+
     Parameters
     ----------
     cases : dict of tuple to CycleCase
         ``study[("C", "NEDC", "full")]`` is one.
-    road_classes, cycle_names, model_names : tuple of str
-        The classes, cycles and models, in order.
-    realizations : int
-        Road realizations.
-    seed : int
-        Their seed.
-    confidence : float
-        Level of the confidence intervals.
+    model_names : tuple of str
+        The models, in order.
     step_s : float
-        Simulation step [s].
-    n_tracks : int
-        Tracks of the road (1 or 2).
+        Simulation step [s] (the drives' own, or the default).
     cycles : dict of str to DrivingCycle
-        The cycles by name.
+        The cycles by name, in the order of the drives.
     roads : tuple of RoadSpec
         The roads as specified.
     drives : tuple of DriveSpec
@@ -151,18 +146,42 @@ class CycleStudy:
     """
 
     cases: dict
-    road_classes: tuple
-    cycle_names: tuple
     model_names: tuple
-    realizations: int
-    seed: int
-    confidence: float
     step_s: float
-    n_tracks: int
     cycles: dict
     roads: tuple
     drives: tuple
     monte_carlo: MonteCarloSpec
+
+    @property
+    def road_classes(self) -> tuple:
+        """The roads' ISO 8608 class letters, in order."""
+        return tuple(road.road_class for road in self.roads)
+
+    @property
+    def cycle_names(self) -> tuple:
+        """The cycles' names, in order."""
+        return tuple(self.cycles)
+
+    @property
+    def n_tracks(self) -> int:
+        """Tracks of the road (1 or 2)."""
+        return self.roads[0].tracks
+
+    @property
+    def realizations(self) -> int:
+        """Road realizations."""
+        return self.monte_carlo.realizations
+
+    @property
+    def seed(self) -> int:
+        """Seed of the realizations."""
+        return self.monte_carlo.seed
+
+    @property
+    def confidence(self) -> float:
+        """Level of the confidence intervals."""
+        return self.monte_carlo.confidence
 
     def __getitem__(self, key) -> CycleCase:
         return self.cases[key]
@@ -231,7 +250,7 @@ def _check_roads_and_drives(roads: tuple, drives: tuple) -> None:
 def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
                 drives: DriveSpec | Sequence[DriveSpec] = PAPER_DRIVES,
                 monte_carlo: MonteCarloSpec = MonteCarloSpec(),
-                models: Sequence[str] = MODEL_NAMES, parameters: ParameterSet | None = None,
+                models: str | Sequence[str] = MODEL_NAMES, parameters: ParameterSet | None = None,
                 progress: Callable[[int, int], None] | None = None) -> CycleStudy:
     """Drive every model over every cycle on road realizations of each class.
 
@@ -247,8 +266,8 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     monte_carlo : MonteCarloSpec, optional
         Realizations (default 100), seed, confidence and workers; the seed fixes every
         realization whatever the workers.
-    models : sequence of str, optional
-        Model names; default all three.
+    models : str or sequence of str, optional
+        Model names, or one name; default all three.
     parameters : ParameterSet, optional
         Vehicle and harvester; default the paper's.
     progress : callable, optional
@@ -271,10 +290,9 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     for j, model in enumerate(model_objs):
         cases.update(_model_cases(setup, j, roads, rows[:, :, j, :], monte_carlo.confidence))
     cycles = {drive.name: drive.cycle for drive in setup.drives}
-    return CycleStudy(cases, tuple(road.road_class for road in roads), tuple(cycles),
-                      tuple(m.name for m in model_objs), monte_carlo.realizations,
-                      monte_carlo.seed, monte_carlo.confidence, float(setup.drives[0].step_s),
-                      roads[0].tracks, cycles, roads, drives, monte_carlo)
+    return CycleStudy(cases=cases, model_names=tuple(m.name for m in model_objs),
+                      step_s=float(setup.drives[0].step_s), cycles=cycles, roads=roads,
+                      drives=drives, monte_carlo=monte_carlo)
 
 
 def _cycle_energies_j(run) -> tuple[float, float]:

@@ -103,13 +103,14 @@ def transient_time_s(model: SuspensionModel, tolerance: float) -> float:
     return math.log(1.0 / tolerance) / slowest_decay_rate_1_per_s(model)
 
 
-def build_models(names: Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:
+def build_models(names: str | Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:
     """The named models with `parameters`.
 
     Parameters
     ----------
-    names : sequence of str
-        Model names (``quarter``, ``half``, ``full``), at least one.
+    names : str or sequence of str
+        Model names (``quarter``, ``half``, ``full``), at least one; a single name is
+        one model.
     parameters : ParameterSet
         Vehicle and harvester parameters.
 
@@ -117,6 +118,8 @@ def build_models(names: Sequence[str], parameters: ParameterSet) -> list[Suspens
     -------
     list of SuspensionModel
     """
+    if isinstance(names, str):
+        names = (names,)
     models = [build_model(name, parameters) for name in names]
     if not models:
         raise checks.invalid("models", tuple(names), "must name at least one model")
@@ -254,8 +257,11 @@ def prepare_drive(drive: DriveSpec, road: RoadSpec,
     n_total = check_sample_count(n_settle + math.ceil(drive.duration_s / step) + 1,
                                  f"duration_s = {drive.duration_s:g} at step_s = {step:g}")
     time_s = step * np.arange(n_total)
-    return PreparedDrive(f"{v:g} m/s", drive, v, step, time_s, v * time_s[-1], v,
-                         n_settle * step, float((n_total - 1 - n_settle) * step), settle, (), None)
+    return PreparedDrive(name=f"{v:g} m/s", spec=drive, speed=v, step_s=step, time_s=time_s,
+                         distance_m=v * time_s[-1], max_speed_m_per_s=v,
+                         averaging_start_s=n_settle * step,
+                         averaging_s=float((n_total - 1 - n_settle) * step), transient_s=settle,
+                         stop_windows_s=(), cycle=None)
 
 
 def _prepare_cycle(drive: DriveSpec, step: float) -> PreparedDrive:
@@ -268,9 +274,10 @@ def _prepare_cycle(drive: DriveSpec, step: float) -> PreparedDrive:
     time_s = step * np.arange(steps + 1)
     shifted = cycle if cycle.time_s[0] == 0 else DrivingCycle(
         cycle.name, cycle.time_s - cycle.time_s[0], cycle.speed_m_per_s, cycle.source)
-    return PreparedDrive(cycle.name, drive, shifted, step, time_s, cycle.distance_m,
-                         cycle.max_speed_m_per_s, 0.0, float(time_s[-1]), 0.0,
-                         tuple(stop_windows_s(shifted)), cycle)
+    return PreparedDrive(name=cycle.name, spec=drive, speed=shifted, step_s=step, time_s=time_s,
+                         distance_m=cycle.distance_m, max_speed_m_per_s=cycle.max_speed_m_per_s,
+                         averaging_start_s=0.0, averaging_s=float(time_s[-1]), transient_s=0.0,
+                         stop_windows_s=tuple(stop_windows_s(shifted)), cycle=cycle)
 
 
 class DriveSetup:

@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import dataclasses
+
 import numpy as np
 
 from regensus import checks
@@ -54,53 +56,70 @@ class RoadModelResult:
 class RoadStudy:
     """The constant-speed road study of every requested model; ``study["full"]`` is one.
 
+    The road class, speed, tracks, realizations, seed and confidence are read from the
+    specifications (properties of the same names).
+
     Parameters
     ----------
-    road_class : str
-        ISO 8608 class letter.
-    speed_m_per_s : float
-        The constant speed [m/s].
-    n_tracks : int
-        Tracks of the road (1 or 2).
     results : dict of str to RoadModelResult
         Per model name.
-    realizations : int
-        Monte Carlo road realizations, 0 for the expected value only.
-    seed : int or None
-        Seed of the realizations (None without Monte Carlo).
-    duration_s : float or None
-        Averaging time of each realization after the transient [s].
-    transient_s : float or None
-        Start transient skipped before the averaging [s].
-    confidence : float or None
-        Level of the confidence intervals.
     road : RoadSpec
         The road as specified.
     drive : DriveSpec
         The drive as specified.
-    monte_carlo : MonteCarloSpec or None
-        The Monte Carlo run as specified (None for the expected value only).
+    monte_carlo : MonteCarloSpec or None, optional
+        The Monte Carlo run as specified; default None (the expected value only).
+    duration_s : float or None, optional
+        Monte Carlo: the averaging time of each realization after the transient, on the
+        step's grid [s]; default None.
+    transient_s : float or None, optional
+        Monte Carlo: the start transient skipped before the averaging [s]; default None.
     """
 
-    road_class: str
-    speed_m_per_s: float
-    n_tracks: int
     results: dict
-    realizations: int
-    seed: int | None
-    duration_s: float | None
-    transient_s: float | None
-    confidence: float | None
     road: RoadSpec
     drive: DriveSpec
-    monte_carlo: MonteCarloSpec | None
+    monte_carlo: MonteCarloSpec | None = None
+    duration_s: float | None = None
+    transient_s: float | None = None
+
+    @property
+    def road_class(self) -> str:
+        """ISO 8608 class letter of the road."""
+        return self.road.road_class
+
+    @property
+    def speed_m_per_s(self) -> float:
+        """The constant speed [m/s]."""
+        return self.drive.speed_m_per_s
+
+    @property
+    def n_tracks(self) -> int:
+        """Tracks of the road (1 or 2)."""
+        return self.road.tracks
+
+    @property
+    def realizations(self) -> int:
+        """Monte Carlo road realizations, 0 for the expected value only."""
+        return 0 if self.monte_carlo is None else self.monte_carlo.realizations
+
+    @property
+    def seed(self) -> int | None:
+        """Seed of the realizations (None without Monte Carlo)."""
+        return None if self.monte_carlo is None else self.monte_carlo.seed
+
+    @property
+    def confidence(self) -> float | None:
+        """Level of the confidence intervals (None without Monte Carlo)."""
+        return None if self.monte_carlo is None else self.monte_carlo.confidence
 
     def __getitem__(self, name: str) -> RoadModelResult:
         return self.results[name]
 
 
 def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m_per_s=20.0),
-               monte_carlo: MonteCarloSpec | None = None, models: Sequence[str] = MODEL_NAMES,
+               monte_carlo: MonteCarloSpec | None = None,
+               models: str | Sequence[str] = MODEL_NAMES,
                parameters: ParameterSet | None = None,
                progress: Callable[[int, int], None] | None = None) -> RoadStudy:
     """Expected harvested power at a constant speed and, with a Monte Carlo spec, an estimate
@@ -120,8 +139,8 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
         :func:`~regensus.studies.drive.default_step_s`).
     monte_carlo : MonteCarloSpec, optional
         Realizations, seed, confidence and workers; default None, the expected value only.
-    models : sequence of str, optional
-        Model names; default all three.
+    models : str or sequence of str, optional
+        Model names, or one name; default all three.
     parameters : ParameterSet, optional
         Vehicle and harvester; default the paper's.
     progress : callable, optional
@@ -140,28 +159,25 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
         raise checks.invalid("monte_carlo", monte_carlo, "must be a MonteCarloSpec or None")
     params = parameters if parameters is not None else ParameterSet()
     spectrum = road.spectrum()
-    v = drive.speed_m_per_s
     model_objs = build_models(models, params)
     results = {}
     for model in model_objs:
-        expected = expected_power(model, spectrum, v, road.tracks)
-        results[model.name] = RoadModelResult(model.name, VEHICLE_SCALE[model.name],
-                                              expected.total_w, expected.per_rsa_w)
+        expected = expected_power(model, spectrum, drive.speed_m_per_s, road.tracks)
+        results[model.name] = RoadModelResult(
+            model_name=model.name, vehicle_scale=VEHICLE_SCALE[model.name],
+            expected_total_power_w=expected.total_w, expected_power_per_rsa_w=expected.per_rsa_w)
     if monte_carlo is None:
-        return RoadStudy(road.road_class, v, road.tracks, results, 0, None, None, None, None,
-                         road, drive, None)
+        return RoadStudy(results=results, road=road, drive=drive)
     setup = DriveSetup(road, [drive], model_objs, params)
     rows = setup.monte_carlo(_mean_total_power_w, monte_carlo, progress)[:, 0, :, 0]
     for j, model in enumerate(model_objs):
         ci = confidence_interval(rows[:, j], monte_carlo.confidence)
-        base = results[model.name]
-        results[model.name] = RoadModelResult(
-            model.name, base.vehicle_scale, base.expected_total_power_w,
-            base.expected_power_per_rsa_w, rows[:, j], ci.mean, ci.low, ci.high)
+        results[model.name] = dataclasses.replace(
+            results[model.name], realizations_w=rows[:, j], mean_total_power_w=ci.mean,
+            ci_low_w=ci.low, ci_high_w=ci.high)
     (prepared,) = setup.drives
-    return RoadStudy(road.road_class, v, road.tracks, results, monte_carlo.realizations,
-                     monte_carlo.seed, prepared.averaging_s, prepared.transient_s,
-                     monte_carlo.confidence, road, drive, monte_carlo)
+    return RoadStudy(results=results, road=road, drive=drive, monte_carlo=monte_carlo,
+                     duration_s=prepared.averaging_s, transient_s=prepared.transient_s)
 
 
 def _mean_total_power_w(run) -> tuple[float]:
