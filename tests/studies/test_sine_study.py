@@ -164,11 +164,30 @@ def test_time_method_with_another_wavelength_agrees_with_frequency():
         f["half"].total_power_w[0] * np.sinc(1.0 / n) ** 4, rel=1e-6)
 
 
-def test_progress_is_reported_per_case():
-    messages = []
-    sine_speed_study(("quarter",), (5.0, 10.0), method="time", progress=messages.append)
-    assert len(messages) == 2
-    assert messages[0].startswith("quarter model at 5 m/s")
+@pytest.mark.parametrize("method", ["time", "frequency"])
+def test_progress_is_done_and_total_over_the_cases(method):
+    # The same meaning as in the road and cycle studies: progress(done, total), once with 0
+    # before the first case, then after each (model, speed) case.
+    calls = []
+    sine_speed_study(("quarter", "half"), (5.0, 10.0), method=method,
+                     progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(0, 4), (1, 4), (2, 4), (3, 4), (4, 4)]
+
+
+def test_one_model_name_is_one_model():
+    # A bare name is the model, not its letters; the same power as the one-element tuple.
+    one = sine_speed_study("quarter", (8.0,), method="frequency")
+    assert list(one.results) == ["quarter"]
+    assert one["quarter"].total_power_w.tolist() == sine_speed_study(
+        ("quarter",), (8.0,), method="frequency")["quarter"].total_power_w.tolist()
+
+
+def test_time_and_frequency_methods_agree_on_one_speed():
+    # Two separate code paths compute the same steady-state mean power (the time average
+    # over whole periods after the transient).
+    time = sine_speed_study("quarter", (7.0,), method="time")["quarter"].total_power_w[0]
+    freq = sine_speed_study("quarter", (7.0,), method="frequency")["quarter"].total_power_w[0]
+    assert time == pytest.approx(freq, rel=1e-3)
 
 
 @pytest.mark.parametrize("kwargs, fragment", [

@@ -21,13 +21,14 @@ factor Fig. 10 applies to compare with the full vehicle.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from regensus import checks
 from regensus.solvers.frequency import harmonic_response
-from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.excitation.sine_road import SineRoad
 from regensus.limits import check_sample_count
@@ -115,82 +116,70 @@ def _check(speeds, amplitude_m, wavelength_m, method):
     return v
 
 
-def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, amplitude_m: float = 0.03,
+def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
+                     speeds_m_per_s=PAPER_SPEEDS_M_PER_S, amplitude_m: float = 0.03,
                      wavelength_m: float = 1.0, method: str = "time",
                      parameters: ParameterSet | None = None, samples_per_period: int = 200,
                      averaging_periods: int = 20, transient_tolerance: float = 1e-6,
-                     progress=None) -> SineStudy:
+                     progress: Callable[[int, int], None] | None = None) -> SineStudy:
     """Total averaged harvested power against speed on a sine road (Fig. 10).
 
     Parameters
     ----------
-    models : sequence of str
-        Model names; default all three.
-    speeds_m_per_s : sequence of float
-        Speeds, >= 0 (0 gives no power).
-    amplitude_m, wavelength_m : float
-        The sine road (paper: 0.03 m and 1 m).
-    method : {"time", "frequency"}
+    models : str or sequence of str, optional
+        Model names, or one name; default all three.
+    speeds_m_per_s : sequence of float, optional
+        Speeds, >= 0 (0 gives no power); default :data:`PAPER_SPEEDS_M_PER_S`.
+    amplitude_m, wavelength_m : float, optional
+        The sine road [m]; default the paper's 0.03 m and 1 m.
+    method : {"time", "frequency"}, optional
         Simulate in time (default) or take the steady-state harmonic response.
     parameters : ParameterSet, optional
         Vehicle and harvester; default the paper's.
-    samples_per_period : int
-        Time method: samples per road period (the step is also at most 1 ms).
-    averaging_periods : int
-        Time method: average over at least this many whole periods and at least 2 s.
-    transient_tolerance : float
-        Time method: envelope of the slowest mode at which the transient is over.
+    samples_per_period : int, optional
+        Time method: samples per road period (the step is also at most 1 ms); default 200.
+    averaging_periods : int, optional
+        Time method: average over at least this many whole periods and at least 2 s;
+        default 20.
+    transient_tolerance : float, optional
+        Envelope of the slowest mode at which the transient is over; default 1e-6.
     progress : callable, optional
-        Called with a short message per simulated case.
+        ``progress(done, total)`` over the (model, speed) cases: once with 0 before the
+        first, then after each.
+
+    Returns
+    -------
+    SineStudy
     """
     v = _check(speeds_m_per_s, amplitude_m, wavelength_m, method)
     checks.in_interval("transient_tolerance", transient_tolerance, 0.0, 1.0, closed="neither")
     checks.integer("samples_per_period", samples_per_period, minimum=8)
     checks.integer("averaging_periods", averaging_periods, minimum=1)
+    names = (models,) if isinstance(models, str) else tuple(models)
     params = parameters if parameters is not None else ParameterSet()
     road = SineRoad(amplitude_m, wavelength_m)
+    total = len(names) * v.size
+    cases_done = 0
+
+    def case_done() -> None:
+        nonlocal cases_done
+        cases_done += 1
+        if progress is not None:
+            progress(cases_done, total)
+
+    if progress is not None:
+        progress(0, total)
     results, transients = {}, {}
-    averaging = np.zeros(v.size) if method == "time" else None
-    for name in models:
+    averaging = None
+    for name in names:
         model = build_model(name, params)
-        per_rsa = np.zeros((v.size, model.n_corners))
-        imbalance = np.zeros(v.size) if method == "time" else None
-        settle = transient_time_s(model, transient_tolerance)
-        transients[name] = settle
-        simulators = {}
-        for k, speed in enumerate(v):
-            f = speed / wavelength_m
-            if method == "frequency":
-                if f > 0:
-                    h = harmonic_wheel_inputs(model, road, speed)
-                    per_rsa[k] = harmonic_response(model, [h.frequency_hz], h.amplitudes_m).mean_harvested_power_w[0]
-                continue
-            step = min(1e-3, 1.0 / (samples_per_period * f)) if f > 0 else 1e-3
-            if f > 0:
-                period = 1.0 / f
-                periods = max(averaging_periods, math.ceil(2.0 / period))
-                window = periods * period
-            else:
-                window = 2.0
-            # Whole periods on the sample grid: choose the step so a period is an integer
-            # number of steps.
-            if f > 0:
-                per_period = max(samples_per_period, math.ceil(period / step))
-                step = period / per_period
-            n_settle = math.ceil(settle / step)
-            n_window = round(window / step)
-            check_sample_count(n_settle + n_window + 1,
-                               f"sine road at {speed:g} m/s, wavelength {wavelength_m:g} m")
-            time_s = step * np.arange(n_settle + n_window + 1)
-            if step not in simulators:
-                simulators[step] = TimeDomainSimulator(model, step)
-            inputs = wheel_inputs(model, road, speed, time_s)
-            run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False)
-            per_rsa[k] = [run.mean_power_per_rsa_w[c] for c in model.corner_names]
-            imbalance[k] = run.energy.relative_imbalance
-            averaging[k] = n_window * step
-            if progress is not None:
-                progress(f"{name} model at {speed:g} m/s: {run.mean_total_power_w:.6g} W")
+        transients[name] = transient_time_s(model, transient_tolerance)
+        if method == "frequency":
+            per_rsa, imbalance = _frequency_method(model, road, v, case_done), None
+        else:
+            per_rsa, imbalance, averaging = _time_method(
+                model, road, v, transients[name], samples_per_period, averaging_periods,
+                case_done)
         results[name] = SineModelResult(
             model_name=name,
             total_power_w=per_rsa.sum(axis=1),
@@ -198,4 +187,64 @@ def sine_speed_study(models=MODEL_NAMES, speeds_m_per_s=PAPER_SPEEDS_M_PER_S, am
             vehicle_scale=VEHICLE_SCALE[name],
             energy_relative_imbalance=imbalance,
         )
-    return SineStudy(v, float(amplitude_m), float(wavelength_m), method, results, transients, averaging)
+    if method == "time" and averaging is None:
+        averaging = np.zeros(v.size)
+    return SineStudy(speeds_m_per_s=v, amplitude_m=float(amplitude_m),
+                     wavelength_m=float(wavelength_m), method=method, results=results,
+                     transient_s=transients, averaging_s=averaging)
+
+
+def _frequency_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray,
+                      case_done: Callable[[], None]) -> np.ndarray:
+    """Mean harvested power per shock absorber at each speed, steady state [W]."""
+    per_rsa = np.zeros((speeds.size, model.n_corners))
+    for k, speed in enumerate(speeds):
+        if speed / road.wavelength_m > 0:
+            h = harmonic_wheel_inputs(model, road, speed)
+            per_rsa[k] = harmonic_response(model, [h.frequency_hz],
+                                           h.amplitudes_m).mean_harvested_power_w[0]
+        case_done()
+    return per_rsa
+
+
+def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, settle_s: float,
+                 samples_per_period: int, averaging_periods: int,
+                 case_done: Callable[[], None]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per speed: mean harvested power per shock absorber [W] simulated from rest and
+    averaged over whole road periods after `settle_s`, the energy account's relative
+    imbalance, and the averaging time [s]."""
+    per_rsa = np.zeros((speeds.size, model.n_corners))
+    imbalance = np.zeros(speeds.size)
+    averaging = np.zeros(speeds.size)
+    simulators: dict[float, TimeDomainSimulator] = {}
+    for k, speed in enumerate(speeds):
+        step, n_window = _time_grid(speed / road.wavelength_m, samples_per_period,
+                                    averaging_periods)
+        n_settle = math.ceil(settle_s / step)
+        check_sample_count(n_settle + n_window + 1,
+                           f"sine road at {speed:g} m/s, wavelength {road.wavelength_m:g} m")
+        time_s = step * np.arange(n_settle + n_window + 1)
+        if step not in simulators:
+            simulators[step] = TimeDomainSimulator(model, step)
+        inputs = wheel_inputs(model, road, speed, time_s)
+        run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False)
+        per_rsa[k] = [run.mean_power_per_rsa_w[c] for c in model.corner_names]
+        imbalance[k] = run.energy.relative_imbalance
+        averaging[k] = n_window * step
+        case_done()
+    return per_rsa, imbalance, averaging
+
+
+def _time_grid(f: float, samples_per_period: int, averaging_periods: int) -> tuple[float, int]:
+    """Step [s] and number of averaged steps at road frequency `f` [Hz]: at most 1 ms, at
+    least `samples_per_period` steps per period and a whole number of them, over at least
+    `averaging_periods` whole periods and 2 s (2 s at 1 ms when `f` is 0)."""
+    if f <= 0:
+        return 1e-3, round(2.0 / 1e-3)
+    step = min(1e-3, 1.0 / (samples_per_period * f))
+    period = 1.0 / f
+    periods = max(averaging_periods, math.ceil(2.0 / period))
+    window = periods * period
+    # Whole periods on the sample grid: a period is an integer number of steps.
+    step = period / max(samples_per_period, math.ceil(period / step))
+    return step, round(window / step)
