@@ -70,7 +70,7 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
     quiet : bool
         No progress bar.
     """
-    from regensus.studies.montecarlo import check_confidence
+    from regensus.studies.montecarlo import check_confidence, check_seed
     from regensus.studies.road import road_study
     from regensus.studies.specs import DriveSpec, MonteCarloSpec
 
@@ -78,13 +78,13 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
         raise checks.invalid("--realizations", realizations,
                              "must be 0 (expected value only) or >= 2")
     road_spec = _road_spec(road_class, tracks, n_min, n_max)
+    # Every option is checked, so a typo is reported whether or not realizations are asked
+    # for (the averaging time, step, seed and level only matter to a Monte Carlo run).
+    drive = DriveSpec(speed_m_per_s=speed, duration_s=duration, step_s=step_s)
     if realizations:
-        drive = DriveSpec(speed_m_per_s=speed, duration_s=duration, step_s=step_s)
         monte_carlo = MonteCarloSpec(realizations, seed, confidence)
     else:
-        # The averaging time and step only matter to a Monte Carlo run; the level is checked
-        # all the same, so a typo is reported whether or not realizations are asked for.
-        drive = DriveSpec(speed_m_per_s=speed)
+        check_seed(seed)
         check_confidence(confidence)
         monte_carlo = None
     bar = ctx.progress_bar(realizations, "realizations", quiet)
