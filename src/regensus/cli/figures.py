@@ -30,24 +30,23 @@ def figure(ctx, numbers, realizations, seed, quiet):
     realizations : int
         Road realizations for Fig. 17 (>= 2); default 100.
     seed : int
-        Seed of the road realizations; default 1.
+        Seed of the road realizations (Fig. 17) and of Fig. 14's road profiles, >= 0;
+        default 1.
     quiet : bool
         No progress bar.
     """
-    from regensus.output.figures import FIGURES, StudyCache, make_figure
-    from regensus.studies.montecarlo import check_realizations
+    from regensus.output.figures import StudyCache, check_figure_number, make_figure
+    from regensus.studies.specs import MonteCarloSpec
 
-    for number in numbers:
-        if number not in FIGURES:
-            raise checks.invalid("figure number", number,
-                                 f"must be one of {', '.join(str(k) for k in FIGURES)}")
-    check_realizations(realizations)
+    numbers = [check_figure_number(number) for number in numbers]
+    # Every setting is checked before the first figure is written.
+    monte_carlo = MonteCarloSpec(realizations, seed)
     out = ctx.output_dir()
     if out is None:
         raise not_given("--out", "must name the directory the figures are written to, "
                                  "e.g. --out figures")
     bar = ctx.progress_bar(realizations, "road realizations (Fig. 17)", quiet)
-    cache = StudyCache(ctx.parameters, realizations=realizations, seed=seed, progress=bar.update)
+    cache = StudyCache(ctx.parameters, monte_carlo=monte_carlo, progress=bar.update)
     written = {}
     for number in numbers:
         result = make_figure(number, out, cache)
@@ -77,25 +76,27 @@ def reproduce(ctx, realizations, seed, workers, quiet):
     realizations : int
         Road realizations per case for Fig. 17 (>= 2); default 100.
     seed : int
-        Seed of the road realizations; default 1.
+        Seed of the road realizations (Fig. 17) and of Fig. 14's road profiles, >= 0;
+        default 1.
     workers : int or None
         Processes for the Monte Carlo (>= 1); None, the default, is one per core.
     quiet : bool
         No progress display.
     """
     from regensus.output.reproduce import reproduce as run
-    from regensus.studies.montecarlo import check_realizations
+    from regensus.studies.specs import MonteCarloSpec
 
-    check_realizations(realizations)
+    if workers is not None:  # here, so the message names the option
+        checks.integer("--workers", workers, minimum=1)
+    monte_carlo = MonteCarloSpec(realizations, seed, workers=workers)
     if ctx.out is None:
         raise not_given("--out", "must name the directory the results are written to, "
                                  "e.g. --out results")
-    if workers is not None:
-        checks.integer("--workers", workers, minimum=1)
     bar = ctx.progress_bar(realizations, "road realizations", quiet)
     log = (lambda text: click.echo(text, err=True)) if bar.enabled else None
-    summary = run(ctx.out, realizations, seed, ctx.parameters, workers, log, bar.update,
-                  command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}")
+    summary = run(ctx.out, parameters=ctx.parameters, log=log, progress=bar.update,
+                  command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}",
+                  monte_carlo=monte_carlo)
     bar.close()
     lines = [f"{c['verdict']:>14s}  {c['claim']}" for c in summary["claims"]]
     lines.append(f"results in {ctx.out}: report.html, summary.json, figNN.png/.svg/.csv")

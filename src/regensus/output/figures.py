@@ -9,20 +9,23 @@ directory, each written then renamed. Studies that several figures share run onc
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from regensus.errors import InputError
+from regensus import checks
 from regensus.excitation.cycles import load_cycle
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output import plots
 from regensus.output.files import save_figure, write_csv
 from regensus.parameters import ParameterSet
+from regensus.studies.specs import MonteCarloSpec
 
-__all__ = ["FIGURES", "FigureOutput", "make_figure", "StudyCache", "SINE_CURVE_SPEEDS_M_PER_S"]
+__all__ = ["FIGURES", "FigureOutput", "check_figure_number", "make_figure", "StudyCache",
+           "SINE_CURVE_SPEEDS_M_PER_S"]
 
 #: Figure numbers this module makes, with what each shows (filled by the registry below).
 FIGURES: dict[int, str] = {}
@@ -41,14 +44,10 @@ class StudyCache:
     ----------
     parameters : ParameterSet
         Vehicle and harvester.
-    realizations : int, default 100
-        Road realizations per case of the cycle study (Fig. 17).
-    seed : int, default 1
-        Seed of the road realizations (Figs 14, 17).
-    confidence : float, default 0.99
-        Confidence level of Fig. 17's intervals.
-    workers : int, optional
-        Processes for the Monte Carlo (default one per core).
+    monte_carlo : MonteCarloSpec, optional
+        The Monte Carlo run of Fig. 17 (realizations per case, seed, confidence, workers);
+        its seed also draws Fig. 14's road profiles. Default ``MonteCarloSpec()``: 100
+        realizations, seed 1, 99 % confidence, one worker per core.
     progress : callable, optional
         ``progress(done, total)`` during the Monte Carlo.
     sine_method : {"time", "frequency"}, default "time"
@@ -58,15 +57,18 @@ class StudyCache:
     """
 
     parameters: ParameterSet
-    realizations: int = 100
-    seed: int = 1
-    confidence: float = 0.99
-    workers: int | None = None
+    monte_carlo: MonteCarloSpec = field(default_factory=MonteCarloSpec)
     progress: object = None
     sine_method: str = "time"
     sine_amplitude_m: float = 0.03
     sine_wavelength_m: float = 1.0
     _store: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        # The settings are checked where they are made (MonteCarloSpec); refusing anything
+        # else here keeps a bad value from surfacing only when Fig. 17 runs.
+        if not isinstance(self.monte_carlo, MonteCarloSpec):
+            raise checks.invalid("monte_carlo", self.monte_carlo, "must be a MonteCarloSpec")
 
     def get(self, key, build):
         """The result stored under `key`, built by calling `build()` the first time.
@@ -114,14 +116,10 @@ class StudyCache:
     def cycles(self):
         """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
         from regensus.studies.cycle import cycle_study
-        from regensus.studies.specs import MonteCarloSpec
 
-        def build():
-            monte_carlo = MonteCarloSpec(self.realizations, self.seed, self.confidence,
-                                         self.workers)
-            return cycle_study(monte_carlo=monte_carlo, parameters=self.parameters,
-                               progress=self.progress)
-        return self.get("cycles", build)
+        return self.get("cycles", lambda: cycle_study(monte_carlo=self.monte_carlo,
+                                                      parameters=self.parameters,
+                                                      progress=self.progress))
 
 
 @dataclass(frozen=True)
@@ -170,6 +168,28 @@ def _figure(number: int, description: str):
     return register
 
 
+def check_figure_number(number: int) -> int:
+    """`number` if it is a figure this tool makes (a key of :data:`FIGURES`).
+
+    Parameters
+    ----------
+    number : int
+        The paper's figure number (Fig. 16 is the paper's flow diagram, so it is not made).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    regensus.errors.InputError
+        ``figure = 99: must be one of 7, 8, ..., 17``.
+    """
+    if isinstance(number, bool) or not isinstance(number, numbers.Integral) or number not in FIGURES:
+        raise checks.invalid("figure", number, f"must be one of {', '.join(str(k) for k in FIGURES)}")
+    return int(number)
+
+
 def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
     """Run the study behind figure `number` and write its PNG, SVG and CSV.
 
@@ -188,12 +208,10 @@ def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
 
     Raises
     ------
-    InputError
-        If `number` is not a figure this tool makes.
+    regensus.errors.InputError
+        If `number` is not a figure this tool makes (:func:`check_figure_number`).
     """
-    if number not in FIGURES:
-        raise InputError(f"figure = {number!r}: unknown; this tool makes figures "
-                         f"{', '.join(str(k) for k in FIGURES)} (Fig. 16 is the paper's flow diagram)")
+    number = check_figure_number(number)
     drawn = _MAKERS[number](cache)
     stem = f"fig{number:02d}"
     png = save_figure(drawn.figure, out / f"{stem}.png")
@@ -282,11 +300,13 @@ def _fig10(cache: StudyCache) -> _Drawn:
     how = ("exact time-domain simulation, averaged over whole road periods after the transient"
            if study.method == "time" else "exact steady state")
     v = curve.speeds_m_per_s
-    largest = [n for n in MODEL_NAMES if n in data][-1]
+    # MODEL_NAMES runs from the simplest model to the most detailed; the caption quotes the
+    # peak of the most detailed one this study ran.
+    most_detailed = [n for n in MODEL_NAMES if n in data][-1]
     caption = (f"Fig. 10: total averaged harvested power against speed on the sine road: full, "
                f"2 x half and 4 x quarter. Lines: the exact steady state (frequency domain) at "
                f"{v.size} speeds from {v[0]:g} to {v[-1]:g} m/s, maximum at "
-               f"{data[largest]['peak_speed_m_per_s']:.2f} m/s ({largest} model); markers: the "
+               f"{data[most_detailed]['peak_speed_m_per_s']:.2f} m/s ({most_detailed} model); markers: the "
                f"paper's speeds ({how}).")
     return _Drawn(plots.plot_fig10(study, curve), columns, caption, data)
 
@@ -339,7 +359,7 @@ def _fig14(cache: StudyCache) -> _Drawn:
     quarter = build_model("quarter", cache.parameters)
     profiles = {}
     for letter in ("A", "C", "E"):
-        road = generate_road(RoadSpectrum.from_class(letter), 80.0, 0.05, rng=cache.seed)
+        road = generate_road(RoadSpectrum.from_class(letter), 80.0, 0.05, rng=cache.monte_carlo.seed)
         profiles[letter] = wheel_inputs(quarter, road, speed, time_s).displacement_m[:, 0]
     columns = {"time_s": time_s, **{f"class_{k}_elevation_m": v for k, v in profiles.items()}}
     return _Drawn(plots.plot_fig14(time_s, profiles, speed), columns,

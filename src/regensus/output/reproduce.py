@@ -8,13 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from regensus import __version__
-from regensus.output.figures import StudyCache, make_figure
-from regensus.studies.montecarlo import check_realizations
-from regensus.output.files import prepare_output_dir, write_json
-from regensus.parameters import ParameterSet
-from regensus.output.report import write_report
+from regensus import __version__, checks
 from regensus.output.claims import VERDICT_RULE, evaluate_claims
+from regensus.output.figures import StudyCache, make_figure
+from regensus.output.files import prepare_output_dir, write_json
+from regensus.output.report import write_report
+from regensus.parameters import ParameterSet
+from regensus.studies.specs import MonteCarloSpec
 
 __all__ = ["reproduce", "REPRODUCED_FIGURES"]
 
@@ -41,6 +41,18 @@ def _run_info(command, out, n, seed, elapsed_s) -> dict:
     }
 
 
+def _monte_carlo_spec(monte_carlo, realizations, seed, workers) -> MonteCarloSpec:
+    """`monte_carlo`, or the spec of the separate settings; refuses a mix of the two."""
+    if monte_carlo is None:
+        return MonteCarloSpec(realizations, seed, workers=workers)
+    if not isinstance(monte_carlo, MonteCarloSpec):
+        raise checks.invalid("monte_carlo", monte_carlo, "must be a MonteCarloSpec")
+    if (realizations, seed, workers) != (100, 1, None):
+        raise checks.invalid("monte_carlo", monte_carlo, "must not be combined with "
+                             "realizations, seed or workers (the spec holds them)")
+    return monte_carlo
+
+
 def _make_figures(directory: Path, cache: StudyCache, say) -> dict:
     """Every figure of :data:`_STEPS`, step by step with a line before and after each."""
     outputs = {}
@@ -54,8 +66,13 @@ def _make_figures(directory: Path, cache: StudyCache, say) -> dict:
 
 
 def reproduce(out, realizations: int = 100, seed: int = 1, parameters: ParameterSet | None = None,
-              workers: int | None = None, log=None, progress=None, command: str | None = None) -> dict:
+              workers: int | None = None, log=None, progress=None, command: str | None = None,
+              monte_carlo: MonteCarloSpec | None = None) -> dict:
     """Run everything and write PNG/SVG/CSV per figure, ``summary.json`` and ``report.html``.
+
+    Every setting is checked before anything is written: the Monte Carlo settings become
+    one :class:`~regensus.studies.specs.MonteCarloSpec` first thing (so ``workers=0`` or
+    ``seed=-1`` fails with one line naming the field and leaves `out` untouched).
 
     Parameters
     ----------
@@ -64,11 +81,12 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
     realizations : int, default 100
         Road realizations per case for Fig. 17 (>= 2).
     seed : int, default 1
-        Seed of the road realizations.
+        Non-negative seed of the road realizations (Fig. 17) and of Fig. 14's road profiles.
     parameters : ParameterSet, optional
         Vehicle and harvester; default the paper's baseline.
     workers : int, optional
-        Processes for the Monte Carlo (default one per core).
+        Processes for the Monte Carlo (>= 1; default one per core). The numbers do not
+        depend on it.
     log : callable, optional
         Called with one line per study (progress display).
     progress : callable, optional
@@ -76,24 +94,36 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
     command : str, optional
         The command line shown in the report and summary (default: one built from the
         arguments).
+    monte_carlo : MonteCarloSpec, optional
+        The Monte Carlo settings as one object (realizations, seed, confidence, workers);
+        when given it replaces `realizations`, `seed` and `workers`, which must then keep
+        their defaults. Default None: ``MonteCarloSpec(realizations, seed, workers=workers)``
+        (confidence 0.99).
 
     Returns
     -------
     dict
         The summary written to ``summary.json``: ``run``, ``parameters``, ``figures``,
         ``claims`` (each with its ``parts``) and ``verdict_rule``.
+
+    Raises
+    ------
+    regensus.errors.InputError
+        A setting breaks its rule (nothing is written then).
     """
-    n = check_realizations(realizations)
-    directory = prepare_output_dir(out)
+    spec = _monte_carlo_spec(monte_carlo, realizations, seed, workers)
+    if parameters is not None and not isinstance(parameters, ParameterSet):
+        raise checks.invalid("parameters", parameters, "must be a ParameterSet")
     params = parameters if parameters is not None else ParameterSet()
-    cache = StudyCache(params, realizations=n, seed=seed, workers=workers, progress=progress)
+    directory = prepare_output_dir(out)
+    cache = StudyCache(params, monte_carlo=spec, progress=progress)
     say = log if log is not None else (lambda text: None)
     started = time.monotonic()
     outputs = _make_figures(directory, cache, say)
     claims = evaluate_claims(cache.models(), cache.sine(), cache.cog(), cache.cycles(),
                              sine_curve=cache.sine_curve())
     elapsed = time.monotonic() - started
-    run_info = _run_info(command, out, n, seed, elapsed)
+    run_info = _run_info(command, out, spec.realizations, spec.seed, elapsed)
     figures = [outputs[k] for k in REPRODUCED_FIGURES]
     summary = {
         "run": run_info,
