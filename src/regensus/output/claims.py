@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
+
 __all__ = ["Claim", "ClaimPart", "claim_verdict", "evaluate_claims", "VERDICT_RULE",
            "HOLDS", "PARTLY", "FAILS"]
 
@@ -276,10 +278,14 @@ def _claim_sine_peak(sine, curve=None) -> Claim:
         values)
 
 
+def _per_vehicle(power, model: str):
+    """`power` of one `model` scaled to a whole vehicle (4 x quarter, 2 x half, the full)."""
+    return VEHICLE_SCALE[model] * power
+
+
 def _claim_sine_scaling(sine) -> Claim:
-    full = sine["full"].total_power_w
-    half = 2 * sine["half"].total_power_w
-    quarter = 4 * sine["quarter"].total_power_w
+    full, half, quarter = (_per_vehicle(sine[name].total_power_w, name)
+                           for name in ("full", "half", "quarter"))
     moving = full > 0
     half_dev = float(np.max(np.abs(half[moving] / full[moving] - 1)))
     quarter_ratio = quarter[moving] / full[moving]
@@ -423,17 +429,17 @@ def _claim_half_vs_quarter(cycles) -> Claim:
     hwfet_quarter_above = []
     for letter in cycles.road_classes:
         for cycle in cycles.cycle_names:
-            full = cycles.cases[(letter, cycle, "full")].mean_total_power_w
-            half = 2 * cycles.cases[(letter, cycle, "half")].mean_total_power_w
-            quarter = 4 * cycles.cases[(letter, cycle, "quarter")].mean_total_power_w
+            full, half, quarter = (
+                _per_vehicle(cycles.cases[(letter, cycle, name)].mean_total_power_w, name)
+                for name in ("full", "half", "quarter"))
             if cycle == "HWFET":
                 hwfet_quarter_above.append(quarter > half)
             else:
                 total_cases += 1
                 closer_cases += abs(half - full) < abs(quarter - full)
     letter = _reference_class(cycles)
-    q = 4 * cycles.cases[(letter, "HWFET", "quarter")].mean_total_power_w
-    h = 2 * cycles.cases[(letter, "HWFET", "half")].mean_total_power_w
+    q, h = (_per_vehicle(cycles.cases[(letter, "HWFET", name)].mean_total_power_w, name)
+            for name in ("quarter", "half"))
     parts = [
         ClaimPart("2 x half is closer to the full model than 4 x quarter in every non-HWFET case",
                   f"in {closer_cases} of {total_cases} cases", closer_cases == total_cases,
@@ -484,7 +490,7 @@ def evaluate_claims(models, sine, cog, cycles, sine_curve=None) -> list[Claim]:
     claims = [_claim_main_peak(models), _claim_secondary_peak(models), _claim_excited_rsa(models),
               _claim_sine_peak(sine, sine_curve), _claim_sine_scaling(sine), _claim_cog(cog)]
     needed = {"NEDC", "HWFET", "FTP-75"}
-    if needed <= set(cycles.cycle_names) and {"quarter", "half", "full"} <= set(cycles.model_names):
+    if needed <= set(cycles.cycle_names) and set(MODEL_NAMES) <= set(cycles.model_names):
         claims += [_claim_road_class(cycles), _claim_full_cycles(cycles),
                    _claim_quarter_cycles(cycles), _claim_half_vs_quarter(cycles)]
     return claims
