@@ -251,14 +251,14 @@ def test_road_bad_speed(capsys, speed):
 
 
 BAD_CSV = {
-    "missing column": ("time_s,velocity\n0,0\n1,1\n", ("line 1", "missing column", "speed_m_per_s")),
-    "negative speed": ("time_s,speed_m_per_s\n0,0\n1,-2\n2,0\n", ("line 3", "column 2", "negative")),
-    "nan speed": ("time_s,speed_m_per_s\n0,0\n1,nan\n2,0\n", ("line 3", "column 2", "not finite")),
-    "inf speed": ("time_s,speed_m_per_s\n0,0\n1,0\n2,inf\n", ("line 4", "column 2", "not finite")),
-    "time goes back": ("time_s,speed_m_per_s\n0,0\n2,1\n1,0\n", ("line 4", "column 1", "increase")),
-    "time repeats": ("time_s,speed_m_per_s\n0,0\n1,1\n1,0\n", ("line 4", "column 1", "increase")),
-    "one row": ("time_s,speed_m_per_s\n0,0\n", ("line", "1 data row", "at least two")),
-    "no rows": ("time_s,speed_m_per_s\n", ("line", "0 data row", "at least two")),
+    "missing column": ("time_s,velocity\n0,0\n1,1\n", ("line 1, header = ", "must name the columns", "speed_m_per_s")),
+    "negative speed": ("time_s,speed_m_per_s\n0,0\n1,-2\n2,0\n", ("line 3, speed_m_per_s = -2.0", "must be >= 0")),
+    "nan speed": ("time_s,speed_m_per_s\n0,0\n1,nan\n2,0\n", ("line 3, speed_m_per_s = nan", "must be a finite number")),
+    "inf speed": ("time_s,speed_m_per_s\n0,0\n1,0\n2,inf\n", ("line 4, speed_m_per_s = inf", "must be a finite number")),
+    "time goes back": ("time_s,speed_m_per_s\n0,0\n2,1\n1,0\n", ("line 4, time_s = 1.0", "must be greater than the previous time 2.0")),
+    "time repeats": ("time_s,speed_m_per_s\n0,0\n1,1\n1,0\n", ("line 4, time_s = 1.0", "must be greater than the previous time 1.0")),
+    "one row": ("time_s,speed_m_per_s\n0,0\n", ("line 2, data rows = 1", "must be at least 2")),
+    "no rows": ("time_s,speed_m_per_s\n", ("line 1, data rows = 0", "must be at least 2")),
 }
 
 
@@ -273,7 +273,7 @@ def test_bad_cycle_csv(capsys, tmp_path, case):
 
 
 def test_missing_cycle_file_and_unknown_name(capsys, tmp_path):
-    assert_one_error_line(capsys, "cycle", "--cycle", tmp_path / "nope.csv", contains="not found")
+    assert_one_error_line(capsys, "cycle", "--cycle", tmp_path / "nope.csv", contains="nope.csv': must exist")
     assert_one_error_line(capsys, "cycle", "--cycle", "WLTP", contains="NEDC, HWFET, UDDS, FTP-75")
 
 
@@ -297,6 +297,19 @@ def test_out_is_an_existing_file(capsys, tmp_path, args):
 def test_road_rejects_bad_confidence_without_realizations(capsys):
     assert_one_error_line(capsys, "road", "--model", "quarter", "--confidence", "1.5",
                           contains="confidence")
+
+
+@pytest.mark.parametrize("args, contains", [
+    (("--duration", "-5"), "duration_s = -5.0: must be"),
+    (("--step", "nan"), "step_s = nan: must be"),
+    (("--seed", "-1"), "seed = -1: must be"),
+])
+def test_road_checks_every_option_without_realizations(capsys, args, contains):
+    # The Monte Carlo options are checked even when only the expected value is asked for:
+    # a typo is never silently ignored.
+    code, _, _ = run(capsys, "road", "--model", "quarter", *args)
+    assert code == 1
+    assert_one_error_line(capsys, "road", "--model", "quarter", *args, contains=contains)
 
 
 # --------------------------------------------------------------------------------------------

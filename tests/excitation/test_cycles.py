@@ -265,26 +265,26 @@ def test_csv_header_with_spaces_and_bom(tmp_path):
 
 # (file text, expected line, expected column name or None, fragment of the rule)
 CSV_ERRORS = {
-    "missing column": ("time_s,velocity\n0,0\n1,1\n", 1, None, "missing column"),
-    "missing time": ("t,speed_m_per_s\n0,0\n1,1\n", 1, None, "missing column time_s"),
+    "missing column": ("time_s,velocity\n0,0\n1,1\n", 1, None, "must name the columns"),
+    "missing time": ("t,speed_m_per_s\n0,0\n1,1\n", 1, None, "(missing time_s)"),
     "both speeds": ("time_s,speed_m_per_s,speed_km_per_h\n0,0,0\n1,1,3.6\n", 1, None,
-                    "both"),
+                    "must name exactly one speed column"),
     "not a number": ("time_s,speed_m_per_s\n0,0\n1,fast\n2,0\n", 3, "speed_m_per_s",
-                     "not a number"),
-    "bad time": ("time_s,speed_m_per_s\n0,0\n1s,1\n", 3, "time_s", "not a number"),
+                     "must be a number"),
+    "bad time": ("time_s,speed_m_per_s\n0,0\n1s,1\n", 3, "time_s", "must be a number"),
     "negative speed": ("time_s,speed_m_per_s\n0,0\n1,1\n2,-0.5\n", 4, "speed_m_per_s",
-                       "negative"),
-    "nan speed": ("time_s,speed_km_per_h\n0,0\n1,nan\n", 3, "speed_km_per_h", "not finite"),
-    "inf speed": ("time_s,speed_m_per_s\n0,0\n1,inf\n", 3, "speed_m_per_s", "not finite"),
-    "inf time": ("time_s,speed_m_per_s\n0,0\ninf,1\n", 3, "time_s", "not finite"),
+                       "must be >= 0"),
+    "nan speed": ("time_s,speed_km_per_h\n0,0\n1,nan\n", 3, "speed_km_per_h", "must be a finite number"),
+    "inf speed": ("time_s,speed_m_per_s\n0,0\n1,inf\n", 3, "speed_m_per_s", "must be a finite number"),
+    "inf time": ("time_s,speed_m_per_s\n0,0\ninf,1\n", 3, "time_s", "must be a finite number"),
     "repeated time": ("time_s,speed_m_per_s\n0,0\n1,1\n1,2\n", 4, "time_s",
-                      "increase strictly"),
+                      "must be greater than the previous time 1.0 (line 3)"),
     "decreasing time": ("time_s,speed_m_per_s\n0,0\n2,1\n\n1,2\n", 5, "time_s",
-                        "increase strictly"),
-    "missing value": ("time_s,speed_m_per_s\n0,0\n1\n", 3, "speed_m_per_s", "missing value"),
-    "one row": ("time_s,speed_m_per_s\n0,0\n", 2, None, "at least two"),
-    "header only": ("time_s,speed_m_per_s\n", 1, None, "at least two"),
-    "empty": ("", 1, None, "no header"),
+                        "must be greater than the previous time 2.0 (line 3)"),
+    "missing value": ("time_s,speed_m_per_s\n0,0\n1\n", 3, "speed_m_per_s", "must be given"),
+    "one row": ("time_s,speed_m_per_s\n0,0\n", 2, None, "must be at least 2"),
+    "header only": ("time_s,speed_m_per_s\n", 1, None, "must be at least 2"),
+    "empty": ("", 1, None, "must be given: a first row naming the columns"),
 }
 
 
@@ -299,7 +299,8 @@ def test_csv_errors_name_file_line_and_column(tmp_path, case):
     assert path.name in message
     assert f"line {line}" in message
     if column is not None:
-        assert f"({column})" in message and "column " in message
+        assert f"line {line}, {column} = " in message
+    assert re.search(r"^cycle file .+, line \d+, .+ = .+: must ", message), message
     assert rule in message
     # load_cycle goes the same way for a path.
     with pytest.raises(DataFileError):
@@ -311,15 +312,15 @@ def test_csv_missing_columns_say_what_is_required_and_found(tmp_path):
     with pytest.raises(DataFileError) as info:
         DrivingCycle.from_csv(path)
     message = str(info.value)
-    assert "required: time_s and one of speed_m_per_s or speed_km_per_h" in message
-    assert "found: 't', 'v', 'extra'" in message
+    assert "must name the columns time_s and one of speed_m_per_s or speed_km_per_h" in message
+    assert "line 1, header = ['t', 'v', 'extra']: " in message
 
 
 def test_csv_missing_file(tmp_path):
     path = tmp_path / "absent.csv"
-    with pytest.raises(DataFileError, match="absent.csv: not found"):
+    with pytest.raises(DataFileError, match=r"^cycle file = '.*absent\.csv': must exist$"):
         DrivingCycle.from_csv(path)
-    with pytest.raises(DataFileError, match="not found"):
+    with pytest.raises(DataFileError, match="must exist"):
         load_cycle(str(path))
     with pytest.raises(DataFileError, match="directory"):
         DrivingCycle.from_csv(tmp_path)

@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from regensus import checks
 from regensus.errors import DataFileError
 
 __all__ = [
@@ -220,9 +221,12 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
     """
     where = label if label is not None else str(path)
 
-    def fail(message: str) -> DataFileError:
-        # One line, whatever the user's file contains.
-        return DataFileError(f"cycle file {where}: {message}".replace("\n", " "))
+    def fail(place: str, value, rule: str) -> DataFileError:
+        # ``cycle file F, line 4, time_s = 0.5: must ...``; one line, whatever the file holds.
+        if not place:  # the file itself: its path in full, as the value
+            return DataFileError(f"cycle file = {where!r}: {rule}")
+        return checks.invalid(f"cycle file {where}, {place}", value, rule.replace("\n", " "),
+                              DataFileError)
 
     reader = csv.reader(_read_text(path, fail).splitlines(keepends=True))
     header, header_line = _header_row(reader, fail)
@@ -238,23 +242,17 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
         t = _cell_number(row, time_index, _TIME_COLUMN, line, fail)
         v = _cell_number(row, speed_index, speed_column, line, fail)
         if times and not t > times[-1]:
-            raise fail(
-                f"line {line}, column {time_index + 1} ({_TIME_COLUMN}): {t!r} is not "
-                f"greater than {times[-1]!r} at line {previous_line}; times must increase "
-                "strictly"
-            )
+            raise fail(f"line {line}, {_TIME_COLUMN}", t,
+                       f"must be greater than the previous time {times[-1]!r} (line "
+                       f"{previous_line}): times must increase strictly")
         if v < 0.0:
-            raise fail(
-                f"line {line}, column {speed_index + 1} ({speed_column}): {v!r} is "
-                "negative; speeds must be >= 0"
-            )
+            raise fail(f"line {line}, {speed_column}", v, "must be >= 0")
         times.append(t)
         speeds.append(v * to_m_per_s)
         previous_line = line
     if len(times) < 2:
-        raise fail(
-            f"line {reader.line_num}: {len(times)} data row(s); a cycle needs at least two"
-        )
+        raise fail(f"line {reader.line_num}, data rows", len(times),
+                   "must be at least 2 (a cycle needs two samples)")
     return np.array(times), np.array(speeds)
 
 
@@ -264,13 +262,13 @@ def _read_text(path: Path, fail) -> str:
         with open(path, newline="", encoding="utf-8-sig") as handle:
             return handle.read()
     except FileNotFoundError:
-        raise fail("not found") from None
+        raise fail("", None, "must exist") from None
     except IsADirectoryError:
-        raise fail("is a directory, not a CSV file") from None
+        raise fail("", None, "must be a CSV file (it is a directory)") from None
     except UnicodeDecodeError as exc:
-        raise fail(f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+        raise fail("", None, f"must be UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
-        raise fail(f"cannot be read ({exc.strerror or exc})") from None
+        raise fail("", None, f"must be readable ({exc.strerror or exc})") from None
 
 
 def _header_row(reader, fail) -> tuple[list[str], int]:
@@ -278,20 +276,18 @@ def _header_row(reader, fail) -> tuple[list[str], int]:
     for row in reader:
         if any(cell.strip() for cell in row):
             return [cell.strip() for cell in row], reader.line_num
-    raise fail(
-        f"line 1: no header row; required columns: {_TIME_COLUMN} and one of "
-        f"{' or '.join(_SPEED_COLUMNS)}"
-    )
+    raise fail("line 1, header", "", f"must be given: a first row naming the columns {_TIME_COLUMN} "
+               f"and one of {' or '.join(_SPEED_COLUMNS)}")
 
 
 def _sample_columns(header: list[str], header_line: int, fail) -> tuple[int, int, str]:
     """Indices of the time and speed columns, and the speed column's name."""
-    found = ", ".join(repr(h) for h in header)
+    found = list(header)
     duplicates = sorted({h for h in header if header.count(h) > 1 and h in
                          (_TIME_COLUMN, *_SPEED_COLUMNS)})
     if duplicates:
-        raise fail(f"line {header_line}: column {duplicates[0]} appears more than once; "
-                   f"found columns: {found}")
+        raise fail(f"line {header_line}, header", found,
+                   f"must name column {duplicates[0]} once only")
     speed_columns = [c for c in _SPEED_COLUMNS if c in header]
     missing = []
     if _TIME_COLUMN not in header:
@@ -299,30 +295,23 @@ def _sample_columns(header: list[str], header_line: int, fail) -> tuple[int, int
     if not speed_columns:
         missing.append(" or ".join(_SPEED_COLUMNS))
     if missing:
-        raise fail(
-            f"line {header_line}: missing column {' and '.join(missing)}; required: "
-            f"{_TIME_COLUMN} and one of {' or '.join(_SPEED_COLUMNS)}; found: {found}"
-        )
+        raise fail(f"line {header_line}, header", found,
+                   f"must name the columns {_TIME_COLUMN} and one of "
+                   f"{' or '.join(_SPEED_COLUMNS)} (missing {' and '.join(missing)})")
     if len(speed_columns) > 1:
-        raise fail(
-            f"line {header_line}: both {' and '.join(speed_columns)} are present; give "
-            "exactly one speed column"
-        )
+        raise fail(f"line {header_line}, header", found,
+                   f"must name exactly one speed column (found {' and '.join(speed_columns)})")
     return header.index(_TIME_COLUMN), header.index(speed_columns[0]), speed_columns[0]
 
 
 def _cell_number(row: list[str], index: int, column: str, line: int, fail) -> float:
     if index >= len(row) or not row[index].strip():
-        raise fail(f"line {line}, column {index + 1} ({column}): missing value")
+        raise fail(f"line {line}, {column}", "", "must be given (the cell is empty)")
     cell = row[index].strip()
     try:
         value = float(cell)
     except ValueError:
-        raise fail(
-            f"line {line}, column {index + 1} ({column}): {cell[:40]!r} is not a number"
-        ) from None
+        raise fail(f"line {line}, {column}", cell, "must be a number") from None
     if not math.isfinite(value):
-        raise fail(
-            f"line {line}, column {index + 1} ({column}): {cell[:40]!r} is not finite"
-        )
+        raise fail(f"line {line}, {column}", value, "must be a finite number")
     return value
