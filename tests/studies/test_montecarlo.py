@@ -13,6 +13,7 @@ from regensus.errors import InputError
 from regensus.studies.montecarlo import (
     check_confidence,
     check_realizations,
+    check_seed,
     confidence_interval,
     realization_seeds,
     run_realizations,
@@ -75,6 +76,23 @@ def test_check_realizations():
     for bad in (1, 0, -3, 2.0, 2.5, True, "3", None):
         with pytest.raises(InputError):
             check_realizations(bad)
+    with pytest.raises(InputError, match=r"^realizations = 1: must be an integer >= 2 "
+                                         r"\(a confidence interval needs at least two\)$"):
+        check_realizations(1)
+    # Another minimum gives its own rule, without the confidence-interval reason.
+    with pytest.raises(InputError, match=r"^realizations = 0: must be an integer >= 1$"):
+        check_realizations(0, minimum=1)
+
+
+def test_one_seed_rule_for_the_spec_and_the_seeds():
+    assert check_seed(np.int64(3)) == 3
+    for bad in (-1, 1.5, True):
+        with pytest.raises(InputError) as spec_error:
+            MonteCarloSpec(seed=bad)
+        with pytest.raises(InputError) as seeds_error:
+            realization_seeds(bad, 3)
+        assert str(spec_error.value) == str(seeds_error.value)
+        assert str(seeds_error.value).startswith(f"seed = {bad!r}: must be an integer >= 0")
 
 
 # --------------------------------------------------------------------------------------------

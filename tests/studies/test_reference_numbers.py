@@ -1,8 +1,8 @@
-"""The road and cycle studies give, bit for bit, the numbers of the code before the study
-specifications and the shared drive set-up (``constant_speed_road_study`` and
-``run_cycle_study`` with their long argument lists).
+"""The road and cycle studies (:func:`~regensus.studies.road.road_study`,
+:func:`~regensus.studies.cycle.cycle_study`) give, bit for bit, the numbers the studies gave
+before they took study specifications and shared one drive set-up.
 
-The numbers below were printed by that code with the same seeds; equality is exact, so any
+The numbers below were printed by that earlier code with the same seeds; equality is exact, so any
 change to how a drive is set up, a road is drawn or a realization is seeded shows here. They
 hold for this project's pinned numerical stack; a different BLAS may move the last bits, and
 then these tests are the place to look first.

@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 import math
 import pickle
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -176,3 +178,59 @@ def test_from_dict_takes_defaults_for_missing_fields():
     assert RoadSpec.from_dict({"tracks": 2}) == RoadSpec(tracks=2)
     assert DriveSpec.from_dict({"cycle": "UDDS"}) == DriveSpec(cycle="UDDS")
     assert MonteCarloSpec.from_dict({"realizations": 3}) == MonteCarloSpec(3)
+
+
+# --------------------------------------------------------------------------------------------
+# A cycle is read once; nothing is read at import
+# --------------------------------------------------------------------------------------------
+
+
+def test_importing_the_cycle_study_reads_no_cycle_data():
+    # PAPER_DRIVES names built-in cycles: they are loaded when first driven, not at import.
+    # An audit hook sees every file opened while the package is imported.
+    code = (
+        "import sys\n"
+        "opened = []\n"
+        "sys.addaudithook(lambda event, args: opened.append(str(args[0])) "
+        "if event == 'open' else None)\n"
+        "import regensus.studies.cycle\n"
+        "bad = [p for p in opened if p.lower().endswith('.csv')]\n"
+        "print(repr(bad))\n"
+        "regensus.studies.cycle.PAPER_DRIVES[1].driving_cycle()\n"
+        "print(any(p.lower().endswith('hwfet.csv') for p in opened))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    # Nothing read at import; driving HWFET then reads its packaged CSV (the hook works).
+    assert out == ["[]", "True"]
+
+
+def test_a_csv_cycle_is_read_once_from_spec_to_study(csv_cycle, monkeypatch):
+    from regensus.excitation import cycles
+    from regensus.studies.cycle import cycle_study
+
+    reads = []
+    original = cycles.DrivingCycle.from_csv.__func__
+
+    def counting(cls, path, *args, **kwargs):
+        reads.append(path)
+        return original(cls, path, *args, **kwargs)
+
+    monkeypatch.setattr(cycles.DrivingCycle, "from_csv", classmethod(counting))
+    drive = DriveSpec(cycle=str(csv_cycle), step_s=2e-3)
+    study = cycle_study(RoadSpec("C"), drive, MonteCarloSpec(realizations=2, seed=1, workers=1),
+                        models="quarter")
+    assert len(reads) == 1
+    # The study drove the cycle it read: up to 10 m/s in 10 s and back to rest, 100 m.
+    assert study.cycles["mine"].distance_m == pytest.approx(100.0)
+    assert study[("C", "mine", "quarter")].mean_total_power_w > 0
+
+
+def test_drive_rules_start_with_must():
+    with pytest.raises(InputError, match=r"^cycle = None: must be given when speed_m_per_s"):
+        DriveSpec()
+    with pytest.raises(InputError, match=r"^cycle = 'NEDC': must be None when speed_m_per_s"):
+        DriveSpec(speed_m_per_s=10.0, cycle="NEDC")
+    still = DrivingCycle("still", [0.0, 10.0], [0.0, 0.0])
+    with pytest.raises(InputError, match=r"^cycle = 'still': must move some time"):
+        DriveSpec(cycle=still)
