@@ -3,6 +3,7 @@ resolve to, the ``--model`` choice and the road-spectrum options."""
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 from pathlib import Path
@@ -16,8 +17,8 @@ from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output.files import check_output_dir, prepare_output_dir, to_jsonable
 
-__all__ = ["Context", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band", "common_options", "models",
-           "not_given", "road_options"]
+__all__ = ["Context", "DeferredHelpOption", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band",
+           "common_options", "models", "not_given", "road_options"]
 
 #: ``--model`` of commands that can run every model at once (``all``).
 MODEL_OPTION = click.Choice(MODEL_NAMES + ("all",))
@@ -80,6 +81,72 @@ def band(n_min: float | None, n_max: float | None) -> dict:
     return edges
 
 
+class DeferredHelpOption(click.Option):
+    """A click option whose help text (and callable default) is rendered only when shown.
+
+    Some options name a default that lives in a study module (the band of
+    :class:`~regensus.studies.specs.RoadSpec`, the paper's sine speeds). Importing those
+    modules where the options are declared would load the studies and scipy on every start
+    of ``regensus``, ``--help`` included; here they are imported when the help is shown.
+
+    Parameters
+    ----------
+    *args
+        The option's names, as for :class:`click.Option`.
+    help_text : callable, optional
+        Returns the help text; default None keeps ``help``.
+    **kwargs
+        As for :class:`click.Option`. A callable ``default`` with ``show_default=True`` is
+        shown by its value (click would show ``(dynamic)``).
+    """
+
+    def __init__(self, *args, help_text=None, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.help_text = help_text
+
+    def get_help_record(self, ctx):
+        """The option's help row, its text made now.
+
+        Parameters
+        ----------
+        ctx : click.Context
+            The command's context.
+
+        Returns
+        -------
+        tuple of str or None
+            As :meth:`click.Option.get_help_record`.
+        """
+        if self.help_text is not None:
+            self.help = self.help_text()
+        return super().get_help_record(ctx)
+
+    def get_help_extra(self, ctx):
+        """What follows the help text (``[default: ...]``), a callable default by its value.
+
+        Parameters
+        ----------
+        ctx : click.Context
+            The command's context.
+
+        Returns
+        -------
+        dict
+            As :meth:`click.Option.get_help_extra`.
+        """
+        extra = super().get_help_extra(ctx)
+        if callable(self.default) and self.show_default is True:
+            extra["default"] = str(self.default())
+        return extra
+
+
+def _band_edge_help(edge: str, field: str) -> str:
+    from regensus.studies.specs import RoadSpec
+
+    default = next(f.default for f in dataclasses.fields(RoadSpec) if f.name == field)
+    return f"{edge} band edge [cycle/m] (default {default:g})."
+
+
 def road_options(func):
     """Attach ``--road-class``, ``--tracks``, ``--n-min`` and ``--n-max`` to a command.
 
@@ -93,10 +160,10 @@ def road_options(func):
     callable
         `func` with the four options attached.
     """
-    func = click.option("--n-max", type=float, default=None,
-                        help="Upper band edge [cycle/m] (default 2.83).")(func)
-    func = click.option("--n-min", type=float, default=None,
-                        help="Lower band edge [cycle/m] (default 0.011).")(func)
+    func = click.option("--n-max", type=float, default=None, cls=DeferredHelpOption,
+                        help_text=lambda: _band_edge_help("Upper", "n_max_cycles_per_m"))(func)
+    func = click.option("--n-min", type=float, default=None, cls=DeferredHelpOption,
+                        help_text=lambda: _band_edge_help("Lower", "n_min_cycles_per_m"))(func)
     func = click.option("--tracks", type=click.IntRange(1, 2), default=1, show_default=True,
                         help="1: left = right track (the paper); 2: isotropic coherence over "
                              "the track width.")(func)

@@ -1,13 +1,21 @@
-"""CLI commands of the time-domain studies: ``regensus sine``."""
+"""CLI command of the sine-road speed study, ``regensus sine``: the total averaged power at
+constant speeds by exact time simulation or by the steady-state frequency response."""
 
 from __future__ import annotations
 
 import click
 
 from regensus import checks
-from regensus.cli.common import MODEL_OPTION, common_options, models
+from regensus.cli.common import MODEL_OPTION, DeferredHelpOption, common_options, models
 
 __all__ = ["sine"]
+
+
+def _paper_speeds() -> str:
+    """The paper's Fig. 10 speeds as the ``--speeds`` text: ``"1,5,10,15,20,25,30"``."""
+    from regensus.studies.sine import PAPER_SPEEDS_M_PER_S
+
+    return ",".join(f"{v:g}" for v in PAPER_SPEEDS_M_PER_S)
 
 
 def _speeds(text: str) -> list[float]:
@@ -25,7 +33,7 @@ def _speeds(text: str) -> list[float]:
 @click.command()
 @click.option("--model", "model_name", type=MODEL_OPTION, default="all", show_default=True,
               help="Model; 'all' runs each.")
-@click.option("--speeds", default="1,5,10,15,20,25,30", show_default=True,
+@click.option("--speeds", default=_paper_speeds, show_default=True, cls=DeferredHelpOption,
               help="Comma-separated constant speeds [m/s].")
 @click.option("--amplitude", type=float, default=0.03, show_default=True,
               help="Sine road amplitude [m].")
