@@ -169,7 +169,7 @@ def test_a_bad_field_is_one_line_naming_it(make, field):
 
 
 def test_a_missing_cycle_file_is_a_data_file_error(tmp_path):
-    with pytest.raises(DataFileError, match="absent.csv: not found"):
+    with pytest.raises(DataFileError, match=r"^cycle file = .*absent\.csv.: must exist"):
         DriveSpec(cycle=tmp_path / "absent.csv")
 
 
