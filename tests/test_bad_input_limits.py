@@ -43,7 +43,7 @@ def test_parameter_file_with_byte_order_mark_is_read(capsys, tmp_path):
     (("freq", "--model", "quarter", "--points", "1000000000000"), "points"),
     (("sine", "--model", "quarter", "--speeds", "1e6"), "samples"),
     (("road", "--model", "quarter", "--realizations", "2", "--duration", "1e9"), "duration"),
-    (("params", "--set", "harvester.load_resistance_ohm=1e308"), "not finite"),
+    (("params", "--set", "harvester.load_resistance_ohm=1e308"), "finite state matrix"),
     (("road", "--model", "quarter", "--speed", "1e300"), "not finite"),
     (("freq", "--model", "full", "--points", "3", "--cog", "a", "--set",
       "vehicle.cog_to_front_axle_m=1.0"), "--cog"),

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from regensus.errors import InputError
+from regensus import checks
 
 __all__ = ["MAX_SAMPLES", "check_sample_count"]
 
@@ -24,8 +24,15 @@ def check_sample_count(n: int, what: str) -> int:
     -------
     int
         `n`, when it is within :data:`MAX_SAMPLES`.
+
+    Raises
+    ------
+    regensus.errors.InputError
+        ``WHAT, samples = N: must be at most 3e+07 ...`` when `n` is larger.
     """
     if n > MAX_SAMPLES:
-        raise InputError(f"{what}: needs {n:.3g} samples, more than the {MAX_SAMPLES:.3g} "
-                         f"allowed; shorten the run or use a coarser step")
+        # ``sine road at 20 m/s, wavelength 1 m, samples = 40000000: must be at most ...``
+        raise checks.invalid(f"{what}, samples", int(n),
+                             f"must be at most {MAX_SAMPLES:.3g} (shorten the run or use a "
+                             "coarser step)")
     return n

@@ -290,7 +290,7 @@ def test_figure_needs_out(capsys):
 def test_out_is_an_existing_file(capsys, tmp_path, args):
     target = tmp_path / "taken"
     target.write_text("x")
-    assert_one_error_line(capsys, *args, "--out", target, contains=("--out", "not a directory"))
+    assert_one_error_line(capsys, *args, "--out", target, contains=("--out = ", "must be a directory (it is a file)"))
     assert target.read_text() == "x"
 
 

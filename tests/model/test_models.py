@@ -343,7 +343,7 @@ def test_state_space_matches_lagrange_reference(model_name, case):
     assert len(ss.output_names) == 5 * nc + nb
     assert ss.output_names[ss.output_index(f"current_{model.corner_names[0]}_a")] == \
         f"current_{model.corner_names[0]}_a"
-    with pytest.raises(InputError, match="unknown"):
+    with pytest.raises(InputError, match=r"^output = 'nonsense': must be one of stroke_"):
         ss.output_index("nonsense")
 
 
@@ -411,7 +411,7 @@ def test_model_layout(model_name, dofs, names, share):
     assert (model.body_mass_kg, model.pitch_inertia_kg_m2, model.roll_inertia_kg_m2) == share
     for i, name in enumerate(names):
         assert model.corner_index(name.lower()) == i
-    with pytest.raises(InputError, match=r"wheel 'XX'.*valid wheels"):
+    with pytest.raises(InputError, match=rf"^wheel = 'XX': must be one of {', '.join(names)} \(the wheels of the {model_name} model"):
         model.corner_index("XX")
 
 
@@ -432,7 +432,7 @@ def test_half_model_ignores_lateral_cog():
 
 
 def test_build_model_rejects_unknown_name():
-    with pytest.raises(ParameterError, match=r"model 'quater'.*quarter, half, full"):
+    with pytest.raises(ParameterError, match=r"^model = 'quater': must be one of quarter, half, full \(case-insensitive\)$"):
         build_model("quater")
     assert build_model(" Half ").name == "half"
 

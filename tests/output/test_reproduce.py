@@ -418,7 +418,7 @@ def test_out_in_a_directory_not_even_root_can_write(capsys):
         code = main(["reproduce", "--out", str(out_dir), "--realizations", "2", "--quiet"])
         _, err = capsys.readouterr()
         assert code != 0
-        assert f"--out {out_dir}" in error_line(err)
+        assert f"--out = '{out_dir}': must be " in error_line(err)
     assert not (proc / "regensus-results").exists()
     assert not [p for p in proc.iterdir() if p.name.startswith(".write-test-")]
 

@@ -231,7 +231,7 @@ def test_input_forms_agree():
 
 def test_input_validation():
     model = build_model("half")
-    with pytest.raises(InputError, match="wheel 'FR'"):
+    with pytest.raises(InputError, match=r"^wheel = 'FR': must be one of "):
         harmonic_response(model, [1.0], "FR")
     with pytest.raises(InputError, match=r"^wheel_amplitudes_m = <ndarray of shape \(3, 2\)>: "
                                          r"must have shape \(2,\) or \(2, 2\) for the half model"):

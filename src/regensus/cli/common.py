@@ -260,17 +260,6 @@ class Context:
         """
         return ProgressBar(total, label, enabled=not (quiet or self.as_json))
 
-    def note(self, message: str) -> None:
-        """A progress/info line on stderr, silent with ``--json``.
-
-        Parameters
-        ----------
-        message : str
-            The line to print.
-        """
-        if not self.as_json:
-            click.echo(message, err=True)
-
 
 def common_options(func):
     """Attach the options every command shares and pass a :class:`Context`.

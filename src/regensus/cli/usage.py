@@ -131,8 +131,28 @@ def _bad_parameter_line(exc: click.BadParameter) -> str:
         return message(name, NOT_GIVEN, "must be given")
     value = _raw_value(exc)
     shown = "?" if value is None else checks.format_value(value)
-    rule = _type_rule(exc.param.type) or exc.message
+    rule = _type_rule(exc.param.type) or _path_rule(exc) or exc.message
     return message(name, shown, rule)
+
+
+#: click's words for a path it refuses, and the rule each one breaks.
+_PATH_RULES = (
+    ("is a directory", "must be a file (it is a directory)"),
+    ("is a file", "must be a directory (it is a file)"),
+    ("does not exist", "must exist"),
+    ("is not readable", "must be readable"),
+    ("is not writable", "must be writable"),
+)
+
+
+def _path_rule(exc: click.BadParameter) -> str | None:
+    """The rule a value of a :class:`click.Path` option broke; None for another type."""
+    if not isinstance(exc.param.type, click.Path):
+        return None
+    for words, rule in _PATH_RULES:
+        if words in exc.message:
+            return rule
+    return None
 
 
 def usage_line(exc: click.UsageError, command_path: str = "regensus") -> str:

@@ -204,7 +204,7 @@ class RoadSpectrum:
         allowed = ("waviness", "n_min_cycles_per_m", "n_max_cycles_per_m")
         for key in band:
             if key not in allowed:
-                raise checks.invalid(key, band[key], f"not accepted by from_class: give only "
+                raise checks.invalid(key, band[key], f"must not be given to from_class: give only "
                                      f"{', '.join(allowed)} (class values are defined at "
                                      f"n0 = 0.1 cycle/m)", ParameterError)
         return cls(gd_n0_m3=ROAD_CLASSES[road_class_letter(letter)], **band)

@@ -49,7 +49,8 @@ def _frozen_array(name: str, value: object) -> np.ndarray:
             "n_tracks 1 or 2 and n_points >= 2"
         )
     if not np.all(np.isfinite(arr)):
-        raise InputError(f"{name}: must hold finite numbers only (found a non-finite value)")
+        bad = int(np.flatnonzero(~np.isfinite(arr.ravel()))[0])
+        raise checks.invalid(f"{name}[{bad}]", float(arr.ravel()[bad]), "must be a finite number")
     arr.setflags(write=False)
     return arr
 
@@ -150,7 +151,8 @@ class RoadProfile:
                 f"position_m shape = {s.shape}: must be 1-D with at least 3 samples"
             )
         if not np.all(np.isfinite(s)):
-            raise InputError("position_m: must hold finite numbers only (found a non-finite value)")
+            bad = int(np.flatnonzero(~np.isfinite(s))[0])
+            raise checks.invalid(f"position_m[{bad}]", float(s[bad]), "must be a finite number")
         spacing = (s[-1] - s[0]) / (s.size - 1)
         if not spacing > 0.0:
             raise InputError(

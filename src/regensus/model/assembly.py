@@ -37,6 +37,7 @@ from functools import cached_property
 
 import numpy as np
 
+from regensus import checks
 from regensus.errors import InputError, ParameterError
 from regensus.parameters import HarvesterParameters, ParameterSet, VehicleParameters
 
@@ -114,11 +115,7 @@ class NamedStateSpace:
         name : str
             One of :attr:`output_names`.
         """
-        try:
-            return self.output_names.index(name)
-        except ValueError:
-            raise InputError(f"output {name!r}: unknown; valid outputs: "
-                             f"{', '.join(self.output_names)}") from None
+        return self.output_names.index(checks.one_of("output", name, self.output_names))
 
     def to_scipy(self):
         """The model as a :class:`scipy.signal.StateSpace`."""
@@ -185,12 +182,17 @@ class SuspensionModel:
         ----------
         name : str
             A corner name of this model ("Q"; "F", "R"; "FL", "FR", "RL", "RR").
+
+        Returns
+        -------
+        int
         """
-        for index, corner in enumerate(self.corners):
-            if corner.name == name.upper():
-                return index
-        raise InputError(f"wheel {name!r}: unknown for the {self.name} model; valid wheels: "
-                         f"{', '.join(self.corner_names)}")
+        names = list(self.corner_names)
+        try:
+            return names.index(checks.one_of("wheel", name, names, case_sensitive=False))
+        except InputError:  # say which model's wheels these are
+            raise checks.invalid("wheel", name, f"must be one of {', '.join(names)} (the "
+                                 f"wheels of the {self.name} model, case-insensitive)") from None
 
     # --- corner parameters (per corner vectors; identical corners in the paper) --------
     @property
@@ -331,10 +333,12 @@ class SuspensionModel:
         A[2 * n:, n:2 * n] = (kappa / L) * S
         A[2 * n:, 2 * n:] = -(self.total_resistance_ohm / L) * np.eye(nc)
         if not np.all(np.isfinite(A)):
-            raise ParameterError(
-                f"the {self.name} model's state matrix is not finite: the parameters are out of "
-                f"any physical range (e.g. harvester.load_resistance_ohm = "
-                f"{self.harvester.load_resistance_ohm:g}, coil_inductance_h = {L:g})")
+            # Usually an extreme circuit (R / L overflows); name those values, the likely cause.
+            raise checks.invalid(
+                "(harvester.load_resistance_ohm, harvester.coil_inductance_h)",
+                (self.harvester.load_resistance_ohm, L),
+                f"must give the {self.name} model a finite state matrix (it is not finite: "
+                "the parameters are out of any physical range)", ParameterError)
         B = np.zeros((self.n_states, 2 * nc))
         B[n:2 * n, :nc] = Minv @ self.input_stiffness_matrix
         B[n:2 * n, nc:] = Minv @ self.input_damping_matrix
@@ -435,9 +439,7 @@ def build_model(name: str, parameters: ParameterSet | None = None) -> Suspension
         distances (the lateral COG position plays no part); full: heave, pitch and roll of
         the whole body on four corners.
     """
-    key = str(name).strip().lower()
-    if key not in MODEL_NAMES:
-        raise ParameterError(f"model {name!r}: unknown; choose one of {', '.join(MODEL_NAMES)}")
+    key = checks.one_of("model", name, MODEL_NAMES, ParameterError, case_sensitive=False)
     params = parameters if parameters is not None else ParameterSet()
     vehicle = params.vehicle
     if key == "quarter":

@@ -16,6 +16,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from regensus import checks
 from regensus.atomic import atomic_write_bytes, atomic_write_text
 from regensus.errors import InputError
 
@@ -53,18 +54,23 @@ def check_output_dir(path: str | Path) -> Path:
     """
     out = Path(path)
     if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
+        raise _bad_out(out, "must be a directory (it is a file)")
     probe = out
     while not probe.exists():
         if probe.parent == probe:
             break
         probe = probe.parent
     if not probe.is_dir():
-        raise InputError(f"--out {out}: cannot be created, {probe} is not a directory")
+        raise _bad_out(out, f"must be a directory that can be created ({probe} is a file)")
     if not os.access(probe, os.W_OK | os.X_OK):
-        what = "directory is not writable" if probe == out else f"cannot be created in {probe}"
-        raise InputError(f"--out {out}: {what} (permission denied)")
+        what = "a writable directory" if probe == out else f"a directory that can be created in {probe}"
+        raise _bad_out(out, f"must be {what} (permission denied)")
     return out
+
+
+def _bad_out(out: Path, rule: str) -> InputError:
+    # The path in full (checks.invalid would shorten a long one): the user needs all of it.
+    return InputError(f"--out = {str(out)!r}: {rule}")
 
 
 def prepare_output_dir(path: str | Path) -> Path:
@@ -88,12 +94,12 @@ def prepare_output_dir(path: str | Path) -> Path:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError(f"--out {out}: cannot create the directory ({exc.strerror})") from None
+        raise _bad_out(out, f"must be a directory that can be created ({exc.strerror})") from None
     try:
         with tempfile.NamedTemporaryFile(dir=out, prefix=".write-test-"):
             pass
     except OSError as exc:
-        raise InputError(f"--out {out}: directory is not writable ({exc.strerror})") from None
+        raise _bad_out(out, f"must be a writable directory ({exc.strerror})") from None
     return out
 
 
@@ -122,7 +128,7 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment:
     arrays = [list(np.asarray(columns[name]).ravel()) for name in names]
     lengths = {len(a) for a in arrays}
     if len(lengths) > 1:
-        raise InputError(f"CSV {path}: columns of unequal length {sorted(lengths)}")
+        raise checks.invalid(f"CSV {path}, column lengths", sorted(lengths), "must all be equal")
     buffer = io.StringIO()
     if header_comment:
         for line in header_comment.splitlines():
