@@ -3,6 +3,7 @@
 As python-control's docstring test does, every public function and method reachable from
 ``regensus.__all__`` and from each module's ``__all__`` must name each of its arguments in
 the numpydoc ``Parameters`` section of its docstring (or of its class, for constructors).
+Methods a class inherits from a regensus base class count as its own.
 """
 
 from __future__ import annotations
@@ -117,20 +118,21 @@ def _callables():
 
 
 def _class_callables(qualname, cls):
+    """Public methods of `cls`, its own and those it inherits from regensus classes."""
     if not (dataclasses.is_dataclass(cls) or issubclass(cls, Exception) or _is_protocol(cls)):
         init = cls.__dict__.get("__init__")
         if init is not None:
             yield f"{qualname}.__init__", init, ClassDoc(cls)
-    for attr, member in cls.__dict__.items():
-        if attr.startswith("_"):
-            continue
-        func = member.__func__ if isinstance(member, (classmethod, staticmethod)) else member
-        if inspect.isfunction(func) and _arguments(func):
-            if isinstance(member, classmethod):
-                args = _arguments(func)[1:]
-            else:
-                args = _arguments(func)
-            if args:
+    seen = set()
+    for klass in cls.__mro__:
+        if not klass.__module__.startswith("regensus") or _is_protocol(klass):
+            continue  # object, Exception, Protocol, Generic and other outside bases
+        for attr, member in klass.__dict__.items():
+            if attr.startswith("_") or attr in seen:
+                continue
+            seen.add(attr)  # the class nearest in the MRO defines what `cls.attr` is
+            func = member.__func__ if isinstance(member, (classmethod, staticmethod)) else member
+            if inspect.isfunction(func) and _arguments(func):
                 yield f"{qualname}.{attr}", func, FunctionDoc(func)
 
 
@@ -139,13 +141,14 @@ def _is_protocol(cls) -> bool:
 
 
 def _undocumented():
+    """``name: arguments`` for each public callable with arguments its docstring omits.
+
+    Constructors are checked against their class docstring (see :func:`_class_callables`).
+    """
     missing = []
     for qualname, func, doc in _callables():
-        args = [a for a in _arguments(func) if a not in ("cls",)]
-        if qualname.endswith(".__init__"):
-            args = args  # constructor arguments documented in the class docstring
         documented = _documented_names(doc)
-        absent = [a for a in args if a not in documented]
+        absent = [a for a in _arguments(func) if a not in documented]
         if absent:
             missing.append(f"{qualname}: {', '.join(absent)}")
     return missing
@@ -154,6 +157,15 @@ def _undocumented():
 def test_every_public_argument_is_documented():
     missing = _undocumented()
     assert not missing, "arguments missing from the numpydoc Parameters section:\n" + "\n".join(missing)
+
+
+def test_inherited_methods_are_checked():
+    """Methods from a base class (here :class:`~regensus.parameter_input.ParameterSection`)
+    are checked under the class a user calls them on; object's and Exception's are not."""
+    names = {qualname for qualname, _, _ in _callables()}
+    assert {"regensus.parameters.VehicleParameters.with_values",
+            "regensus.parameters.HarvesterParameters.from_dict"} <= names
+    assert not [n for n in names if n.endswith((".with_traceback", ".add_note"))]
 
 
 def test_dataclass_fields_are_documented():

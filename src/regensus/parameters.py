@@ -108,7 +108,22 @@ class VehicleParameters(ParameterSection):
 
     @classmethod
     def preset(cls, name: str = "baseline") -> "VehicleParameters":
-        """The paper's baseline vehicle (Table 1); the only preset is ``"baseline"``."""
+        """The paper's baseline vehicle (Table 1).
+
+        Parameters
+        ----------
+        name : str, optional
+            The preset; the only one, and the default, is ``"baseline"``.
+
+        Returns
+        -------
+        VehicleParameters
+
+        Raises
+        ------
+        ParameterError
+            ``vehicle preset = 'x': must be one of baseline`` for another name.
+        """
         checks.one_of("vehicle preset", name, ("baseline",), ParameterError)
         return cls()
 
@@ -273,7 +288,22 @@ class HarvesterParameters(ParameterSection):
 
     @classmethod
     def preset(cls, name: str = "arm-teeth") -> "HarvesterParameters":
-        """The paper's arm-teeth RSA (Table 2); the only preset is ``"arm-teeth"``."""
+        """The paper's arm-teeth RSA (Table 2).
+
+        Parameters
+        ----------
+        name : str, optional
+            The preset; the only one, and the default, is ``"arm-teeth"``.
+
+        Returns
+        -------
+        HarvesterParameters
+
+        Raises
+        ------
+        ParameterError
+            ``harvester preset = 'x': must be one of arm-teeth`` for another name.
+        """
         checks.one_of("harvester preset", name, ("arm-teeth",), ParameterError)
         return cls()
 
