@@ -453,10 +453,8 @@ def generate_road(
         n_intervals, math.ceil(_LOW_END_LINES / spectrum.n_min_cycles_per_m / spacing)
     )
     if n_intervals + 1 > _MAX_POINTS or n_fft_min > _MAX_POINTS:
-        raise ParameterError(
-            f"length_m = {length!r}: too large, must need at most {_MAX_POINTS} grid points "
-            f"at spacing_m = {spacing!r}"
-        )
+        raise checks.invalid("length_m", length, f"must need at most {_MAX_POINTS} grid points "
+                             f"at spacing_m = {spacing!r} (it is too large)", ParameterError)
     n_fft = scipy.fft.next_fast_len(n_fft_min, real=True)
     period_m = n_fft * spacing
     dn = 1.0 / period_m
