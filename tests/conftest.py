@@ -4,10 +4,20 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Hypothesis profiles (the property tests of tests/properties): "ci", the default, is
+# derandomized so every run draws the same examples; HYPOTHESIS_PROFILE=thorough draws more,
+# at random. A property may run a fraction of max_examples when one example is costly.
+settings.register_profile("ci", derandomize=True, database=None, max_examples=40,
+                          deadline=None, print_blob=True)
+settings.register_profile("thorough", max_examples=400, deadline=None, print_blob=True)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
 @dataclass(frozen=True)
