@@ -43,7 +43,7 @@ def test_parameter_file_with_byte_order_mark_is_read(capsys, tmp_path):
     (("freq", "--model", "quarter", "--points", "1000000000000"), "points"),
     (("sine", "--model", "quarter", "--speeds", "1e6"), "samples"),
     (("road", "--model", "quarter", "--realizations", "2", "--duration", "1e9"), "duration"),
-    (("params", "--set", "harvester.load_resistance_ohm=1e308"), "finite state matrix"),
+    (("params", "--set", "harvester.load_resistance_ohm=1e308"), "must lie in [0.001, 1e+06] ohm"),
     (("road", "--model", "quarter", "--speed", "1e300"), "not finite"),
     (("freq", "--model", "full", "--points", "3", "--cog", "a", "--set",
       "vehicle.cog_to_front_axle_m=1.0"), "--cog"),
@@ -57,4 +57,4 @@ def test_out_of_range_requests(capsys, args, fragment):
 def test_road_monte_carlo_step_follows_the_speed(capsys):
     # At 50 m/s the band's top (141 Hz) needs a step below 1 ms: chosen automatically.
     assert main(["road", "--model", "quarter", "--speed", "50", "--realizations", "2",
-                 "--duration", "1", "--json"]) == 0
+                 "--duration", "5", "--json"]) == 0

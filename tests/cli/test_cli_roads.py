@@ -111,7 +111,7 @@ def test_road_monte_carlo_json(capsys):
 
 
 def test_road_progress_bar_silent_with_json(capsys, slow_clock):
-    args = ("road", "--model", "quarter", "--realizations", "3", "--duration", "2")
+    args = ("road", "--model", "quarter", "--realizations", "3", "--duration", "5")
     code, out, err = run(capsys, *args)
     assert code == 0 and "realizations" in err and "[" in err  # the bar shows without --json
     code, out, err = run(capsys, *args, "--json")
@@ -318,7 +318,8 @@ def test_road_checks_every_option_without_realizations(capsys, args, contains):
 
 
 def test_road_json_numbers_unchanged(capsys):
-    """Printed by the command before the study specifications, with the same options."""
+    """Printed by the command before the study specifications, with the same options (the
+    interval's ends are the log-scale interval's, issue 9; every other number is unchanged)."""
     data = run_json(capsys, "road", "--model", "quarter", "--road-class", "B", "--speed", "12",
                     "--realizations", "3", "--seed", "9", "--duration", "5", "--step", "5e-4",
                     "--tracks", "2")
@@ -327,28 +328,76 @@ def test_road_json_numbers_unchanged(capsys):
         "quarter": {"expected_total_power_w": 0.04539424407742414,
                     "expected_power_per_rsa_w": {"Q": 0.04539424407742414}, "vehicle_scale": 4,
                     "mean_total_power_w": 0.05590519326583587,
-                    "ci_low_w": 0.042266556273258024, "ci_high_w": 0.06954383025841372,
+                    "ci_low_w": 0.04380277495585054, "ci_high_w": 0.07135143006899877,
                     "confidence": 0.99,
                     "realizations_w": [0.056558722641218216, 0.05789032885075227,
                                        0.05326652830553713]},
-        "realizations": 3, "seed": 9, "duration_s": 5.0, "transient_s": 19.18833390019726}
+        "realizations": 3, "seed": 9, "duration_s": 5.0, "transient_s": 19.18833390019726,
+        "warnings": []}
 
 
 def test_cycle_json_numbers_unchanged(capsys, cycle_csv):
-    """Printed by the command before the study specifications, with the same options."""
+    """Printed by the command before the study specifications, with the same options (the
+    intervals' ends are the log-scale intervals', issue 9; every other number is unchanged)."""
     data = run_json(capsys, "cycle", "--model", "quarter", "--cycle", cycle_csv, "--road-class",
                     "b", "--tracks", "2", "--realizations", "3", "--seed", "8")
     assert {k: v for k, v in data.items() if k != "quarter"} == {
         "cycle": "short", "road_class": "B", "realizations": 3, "seed": 8, "confidence": 0.99,
         "tracks": 2, "step_s": 0.00125, "duration_s": 28.0, "moving_time_s": 25.0,
-        "distance_m": 172.0}
+        "distance_m": 172.0, "warnings": []}
     assert data["quarter"] == {
         "vehicle_scale": 4, "confidence": 0.99, "realizations": 3,
-        "mean_total_power_w": 0.02228228029366018, "ci_low_w": 0.014983034201910467,
-        "ci_high_w": 0.029581526385409895,
+        "mean_total_power_w": 0.02228228029366018, "ci_low_w": 0.016058061648498077,
+        "ci_high_w": 0.030919050253594888,
         "realizations_w": [0.021765933058076874, 0.021347680580115182, 0.023733227242788483],
-        "mean_moving_power_w": 0.024945394669339958, "ci_moving_low_w": 0.016751116749090175,
-        "ci_moving_high_w": 0.03313967258958974,
+        "mean_moving_power_w": 0.024945394669339958, "ci_moving_low_w": 0.017960961854284144,
+        "ci_moving_high_w": 0.03464584582148681,
         "realizations_moving_w": [0.02436374477764696, 0.02389783550302462, 0.026574603727348295],
         "expected_total_power_w": 0.022572206683405437,
         "expected_moving_power_w": 0.02528087148541409}
+
+
+# --------------------------------------------------------------------------------------------
+# Intervals above zero, the separation warning, too-short runs refused (issue 9)
+# --------------------------------------------------------------------------------------------
+
+
+def test_the_issue_case_is_refused_with_a_duration_that_is_then_accepted(capsys):
+    # `road --realizations 2 --duration 1e-6` printed a 99 % interval of [-14.9, 15.3] W.
+    line = assert_one_error_line(capsys, "road", "--realizations", "2", "--duration", "1e-6",
+                                 contains="duration_s = 1e-06: must last >= ")
+    shortest = line.split("must last >= ")[1].split(" s ")[0]
+    data = run_json(capsys, "road", "--realizations", "2", "--duration", shortest)
+    for name in MODELS:
+        assert 0 < data[name]["ci_low_w"] < data[name]["mean_total_power_w"] < data[name]["ci_high_w"]
+
+
+def test_a_cycle_too_short_for_the_model_is_refused_with_its_shortest_duration(capsys, tmp_path):
+    path = tmp_path / "blip.csv"
+    path.write_text("time_s,speed_m_per_s\n0,5\n1,8\n2,5\n", encoding="utf-8")
+    line = assert_one_error_line(capsys, "cycle", "--cycle", path, "--model", "quarter",
+                                 "--realizations", "2", contains="must last >= ")
+    assert "it lasts 2 s" in line
+
+
+def test_overlapping_intervals_warn_on_stderr_and_in_the_json(capsys):
+    args = ("road", "--tracks", "2", "--speed", "5", "--realizations", "3", "--duration", "5")
+    code, out, err = run(capsys, *args, "--quiet")
+    assert code == 0
+    lines = err.strip().splitlines()
+    assert lines and all(x.startswith("regensus: warning: the 99 % intervals of ") for x in lines)
+    assert all(" realizations would separate them (3 now)" in x for x in lines)
+    data = run_json(capsys, *args)  # --json: stderr stays empty, the object lists them
+    assert data["warnings"] == [x.removeprefix("regensus: warning: ") for x in lines]
+    # Each names an N above the 3 run.
+    needed = int(data["warnings"][0].split("about ")[1].split(" ")[0])
+    assert needed > 3
+
+
+def test_models_of_the_same_power_get_no_warning(capsys):
+    # One track: the full model is two half models realization by realization.
+    code, out, err = run(capsys, "road", "--realizations", "2", "--duration", "5", "--quiet")
+    assert code == 0 and "4 x quarter and 1 x full overlap" in err
+    assert "2 x half and 1 x full" not in err
+    data = run_json(capsys, "road", "--realizations", "2", "--duration", "5")
+    assert not any("2 x half and 1 x full" in w for w in data["warnings"])

@@ -58,7 +58,7 @@ def test_default_steps():
 
 
 def test_constant_speed_grid_waits_out_the_start_transient(models):
-    drive = prepare_drive(DriveSpec(speed_m_per_s=15.0, duration_s=4.0, transient_tolerance=1e-4),
+    drive = prepare_drive(DriveSpec(speed_m_per_s=15.0, duration_s=4.5, transient_tolerance=1e-4),
                           RoadSpec(), models)
     settle = max(math.log(1e4) / slowest_decay_rate_1_per_s(m) for m in models)
     assert drive.transient_s == pytest.approx(settle, rel=1e-15)
@@ -68,7 +68,7 @@ def test_constant_speed_grid_waits_out_the_start_transient(models):
     assert math.exp(-sigma * drive.transient_s) == pytest.approx(1e-4, rel=1e-12)
     step = drive.step_s
     assert drive.averaging_start_s == math.ceil(settle / step) * step >= settle
-    assert drive.averaging_s == pytest.approx(4.0, abs=step)
+    assert drive.averaging_s == pytest.approx(4.5, abs=step)
     assert drive.time_s[0] == 0.0 and np.allclose(np.diff(drive.time_s), step)
     assert drive.time_s[-1] == pytest.approx(drive.averaging_start_s + drive.averaging_s, rel=1e-12)
     assert drive.distance_m == 15.0 * drive.time_s[-1]
@@ -101,7 +101,7 @@ def test_stop_windows_are_the_spans_of_zero_speed():
 
 def test_the_road_covers_the_longest_drive_from_a_wheelbase_behind(models):
     road = RoadSpec("C", spacing_m=0.04)
-    drives = [DriveSpec(cycle=STOP_GO), DriveSpec(speed_m_per_s=10.0, duration_s=2.0)]
+    drives = [DriveSpec(cycle=STOP_GO), DriveSpec(speed_m_per_s=10.0, duration_s=5.0)]
     setup = DriveSetup(road, drives, models, PARAMS)
     longest = max(d.distance_m for d in setup.drives)
     length = (setup.n_points - 1) * road.spacing_m
@@ -132,7 +132,7 @@ def test_a_realization_is_each_model_from_equilibrium_on_the_seeded_road(models)
 
 
 def test_progress_counts_every_realization(models):
-    setup = DriveSetup(RoadSpec(), [DriveSpec(speed_m_per_s=10.0, duration_s=0.5)], models[:1],
+    setup = DriveSetup(RoadSpec(), [DriveSpec(speed_m_per_s=10.0, duration_s=5.0)], models[:1],
                        PARAMS)
     calls = []
     rows = setup.monte_carlo(lambda run: (run.mean_total_power_w,), MonteCarloSpec(3, workers=1),
@@ -151,12 +151,12 @@ def test_both_studies_drive_through_the_shared_set_up(monkeypatch):
 
     monkeypatch.setattr(drive_module.DriveSetup, "monte_carlo", spy)
     runs = MonteCarloSpec(2, seed=3, workers=1)
-    road = road_study(RoadSpec("C"), DriveSpec(speed_m_per_s=12.0, duration_s=1.0), runs,
+    road = road_study(RoadSpec("C"), DriveSpec(speed_m_per_s=12.0, duration_s=5.0), runs,
                       models=("quarter",))
     cycle = cycle_study(RoadSpec("C"), DriveSpec(cycle=STOP_GO), runs, models=("quarter",))
     assert seen == [("12 m/s",), ("stop-go",)]
     # Their numbers are the set-up's numbers.
-    setup = DriveSetup(RoadSpec("C"), [DriveSpec(speed_m_per_s=12.0, duration_s=1.0)],
+    setup = DriveSetup(RoadSpec("C"), [DriveSpec(speed_m_per_s=12.0, duration_s=5.0)],
                        build_models(("quarter",), PARAMS), PARAMS)
     rows = original(setup, lambda run: (run.mean_total_power_w,), runs)
     assert road["quarter"].realizations_w.tolist() == rows[:, 0, 0, 0].tolist()

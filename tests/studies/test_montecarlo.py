@@ -1,4 +1,4 @@
-"""Tests of regensus.studies.montecarlo (seeds, workers, Student-t intervals) and of the Monte Carlo
+"""Tests of regensus.studies.montecarlo (seeds, workers, log-scale Student-t intervals) and of the Monte Carlo
 check of the expected power in regensus.studies.road (road_study)."""
 
 from __future__ import annotations
@@ -30,30 +30,66 @@ from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 @pytest.mark.parametrize("samples", [
     [1.0, 2.0, 3.0, 4.0, 5.0],
     [0.3, 0.31],
-    [2.5, -1.0, 7.25, 3.0, 3.0, 0.125, 9.0, -4.5, 1.0, 1.5, 2.0],
+    [2.5, 0.0, 7.25, 3.0, 3.0, 0.125, 9.0, 4.5, 1.0, 1.5, 2.0],
 ])
-def test_matches_scipy_t_interval(samples, confidence):
+def test_is_the_student_t_interval_of_the_log_of_the_mean(samples, confidence):
     x = np.array(samples)
     ci = confidence_interval(x, confidence)
-    low, high = stats.t.interval(confidence, x.size - 1, loc=x.mean(), scale=stats.sem(x))
-    assert ci.low == pytest.approx(low, rel=1e-12, abs=1e-14)
-    assert ci.high == pytest.approx(high, rel=1e-12, abs=1e-14)
+    # The t interval of ln(mean), its standard error s / (mean sqrt(N)) by the delta method.
+    low, high = stats.t.interval(confidence, x.size - 1, loc=math.log(x.mean()),
+                                 scale=stats.sem(x) / x.mean())
+    assert ci.low == pytest.approx(math.exp(low), rel=1e-12)
+    assert ci.high == pytest.approx(math.exp(high), rel=1e-12)
     assert ci.mean == pytest.approx(x.mean(), rel=1e-15)
     assert ci.std == pytest.approx(x.std(ddof=1), rel=1e-14)
     assert ci.n == x.size and ci.confidence == confidence
-    assert ci.low < ci.mean < ci.high
+    assert 0 < ci.low < ci.mean < ci.high
+    # Even in ratio: the mean is the geometric centre of its interval.
+    assert ci.mean / ci.low == pytest.approx(ci.high / ci.mean, rel=1e-12)
+
+
+def test_a_narrow_interval_is_the_plain_student_t_interval():
+    x = 100.0 + np.array([-0.3, 0.1, 0.4, -0.2, 0.0, 0.25])
+    ci = confidence_interval(x, 0.95)
+    low, high = stats.t.interval(0.95, x.size - 1, loc=x.mean(), scale=stats.sem(x))
+    # The log-scale ends differ from the t ends by about (half-width)^2 / (2 mean): 0.3 %
+    # of the half-width here.
+    half = (high - low) / 2
+    assert (ci.low, ci.high) == pytest.approx((low, high), abs=half ** 2 / x.mean())
+    assert abs(ci.low - low) < 0.005 * half
 
 
 def test_known_interval_by_hand():
-    # mean 3, s = sqrt(2.5), t_{0.975, 4} = 2.776445105
+    # mean 3, s = sqrt(2.5), t_{0.975, 4} = 2.776445105: r = t s / (3 sqrt(5))
     ci = confidence_interval([1, 2, 3, 4, 5], 0.95)
-    half = 2.7764451051977987 * math.sqrt(2.5) / math.sqrt(5)
-    assert (ci.low, ci.high) == pytest.approx((3 - half, 3 + half), rel=1e-12)
-    # Identical samples: a zero-width interval at the value.
+    r = 2.7764451051977987 * math.sqrt(2.5) / (3 * math.sqrt(5))
+    assert (ci.low, ci.high) == pytest.approx((3 * math.exp(-r), 3 * math.exp(r)), rel=1e-12)
+    # Identical samples: a zero-width interval at the value; all zero: [0, 0].
     flat = confidence_interval([0.7, 0.7, 0.7])
     assert (flat.low, flat.mean, flat.high) == pytest.approx((0.7, 0.7, 0.7), rel=1e-14)
+    zero = confidence_interval([0.0, 0.0])
+    assert (zero.low, zero.mean, zero.high) == (0.0, 0.0, 0.0)
     # A wider confidence gives a wider interval.
     assert confidence_interval([1, 2, 4], 0.99).high > confidence_interval([1, 2, 4], 0.9).high
+
+
+def test_the_issue_case_two_far_apart_samples_stay_above_zero():
+    # Two realizations this far apart gave [-14.9, 15.3] W with the plain t interval.
+    ci = confidence_interval([0.2, 2.0], 0.99)
+    assert 0 < ci.low < ci.mean < ci.high and math.isfinite(ci.high)
+
+
+@pytest.mark.parametrize("samples, index", [([1.0, -0.5, 2.0], 1), ([math.nan, 1.0], 0),
+                                            ([1.0, math.inf], 1)])
+def test_negative_or_non_finite_samples_raise(samples, index):
+    with pytest.raises(InputError, match=rf"^samples\[{index}\] = .*: must be a finite number >= 0"):
+        confidence_interval(samples)
+
+
+def test_an_upper_end_beyond_a_float_is_refused():
+    # Two samples, one zero, at 99.99 %: exp(t_{1, 0.99995}) is far beyond 1e308.
+    with pytest.raises(InputError, match=r"^confidence = 0\.9999: must be lower for 2 samples"):
+        confidence_interval([0.0, 1.0], 0.9999)
 
 
 @pytest.mark.parametrize("samples", [[], [1.0], np.array([3.5])])

@@ -3,8 +3,10 @@
 before they took study specifications and shared one drive set-up.
 
 The numbers below were printed by that earlier code with the same seeds; equality is exact, so any
-change to how a drive is set up, a road is drawn or a realization is seeded shows here. They
-hold for this project's pinned numerical stack; a different BLAS may move the last bits, and
+change to how a drive is set up, a road is drawn or a realization is seeded shows here. The
+confidence intervals are the log-scale ones (never below zero) that replaced the plain
+Student-t intervals in issue 9: only their ends changed, every realization and mean is the
+earlier code's. They hold for this project's pinned numerical stack; a different BLAS may move the last bits, and
 then these tests are the place to look first.
 """
 
@@ -39,12 +41,12 @@ def test_road_study_two_tracks_band_and_step():
     assert quarter.realizations_w.tolist() == [1.9102025620451595, 2.0726097837615276,
                                                2.0173176476952657]
     assert (quarter.mean_total_power_w, quarter.ci_low_w, quarter.ci_high_w) == (
-        2.000043331167318, 1.7949277339515628, 2.2051589283830726)
+        2.000043331167318, 1.80509508528832, 2.2160457690836437)
     assert quarter.expected_total_power_w == 2.1884507064230845
     assert full.realizations_w.tolist() == [8.220393258184103, 9.185579143009182,
                                             7.282890745450517]
     assert (full.mean_total_power_w, full.ci_low_w, full.ci_high_w) == (
-        8.229621048881269, 5.866267668763967, 10.59297442899857)
+        8.229621048881269, 6.175337369799696, 10.967281389257352)
     assert full.expected_power_per_rsa_w == {"FL": 2.0732310112011803, "FR": 2.0732310112011803,
                                              "RL": 2.102377873966251, "RR": 2.1023778739662506}
 
@@ -58,9 +60,9 @@ def test_cycle_study_with_parameters_and_two_tracks():
     assert case.realizations_w.tolist() == [0.05538329542401377, 0.05294534516183946]
     assert case.realizations_moving_w.tolist() == [0.07445761302413954, 0.07114477515808018]
     assert (case.mean_total_power_w, case.ci_low_w, case.ci_high_w) == (
-        0.054164320292926615, -0.023431664110665607, 0.13176030469651884)
+        0.054164320292926615, 0.012928304912438794, 0.22692639233563025)
     assert (case.mean_moving_power_w, case.ci_moving_low_w, case.ci_moving_high_w) == (
-        0.07280119409110986, -0.03264103718604036, 0.17824342536826007)
+        0.07280119409110986, 0.017105051275910277, 0.3098508022922836)
     assert (case.expected_total_power_w, case.expected_moving_power_w) == (
         0.05177718492354813, 0.06970005662785325)
 

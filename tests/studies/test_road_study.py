@@ -17,13 +17,13 @@ STOP_GO = DriveSpec(cycle=DrivingCycle(
 
 def test_the_study_reads_its_settings_from_the_specs():
     road = RoadSpec("e", tracks=2)
-    drive = DriveSpec(speed_m_per_s=15.0, duration_s=2.0, step_s=2e-3)
+    drive = DriveSpec(speed_m_per_s=15.0, duration_s=5.0, step_s=2e-3)
     runs = MonteCarloSpec(realizations=2, seed=4, confidence=0.9, workers=1)
     study = road_study(road, drive, runs, models=("quarter",))
     assert (study.road_class, study.speed_m_per_s, study.n_tracks) == ("E", 15.0, 2)
     assert (study.realizations, study.seed, study.confidence) == (2, 4, 0.9)
     # The averaging time is the drive's on the step grid (what was simulated).
-    assert study.duration_s == pytest.approx(2.0, abs=2e-3)
+    assert study.duration_s == pytest.approx(5.0, abs=2e-3)
     assert study.transient_s > 0
     # Nothing stored twice: the settings are not fields beside the specs.
     fields = {f.name for f in dataclasses.fields(RoadStudy)}

@@ -92,7 +92,17 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
                        progress=bar.update)
     bar.close()
     data, lines = _road_report(study, speed, tracks, seed)
+    _warn(ctx, study.warnings)
     ctx.finish(data, lines, lambda out: _write_road_files(out, study, data, speed))
+
+
+def _warn(ctx, warnings) -> None:
+    """Each warning as one stderr line; with --json the object's ``warnings`` list holds them
+    and stderr stays empty (as it does of the progress bar)."""
+    if ctx.as_json:
+        return
+    for line in warnings:
+        click.echo(f"regensus: warning: {line}", err=True)
 
 
 def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:
@@ -117,7 +127,7 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
         lines.append(line)
     if study.realizations:
         data.update(realizations=study.realizations, seed=seed, duration_s=study.duration_s,
-                    transient_s=study.transient_s)
+                    transient_s=study.transient_s, warnings=list(study.warnings))
     return data, lines
 
 
@@ -203,6 +213,7 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
                         progress=bar.update)
     bar.close()
     data, lines = _cycle_report(study, tracks, seed)
+    _warn(ctx, study.warnings)
     ctx.finish(data, lines, lambda out: _write_cycle_files(out, study, data, seed))
 
 
@@ -215,7 +226,7 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
             "seed": seed, "confidence": study.confidence, "tracks": tracks,
             "step_s": study.step_s,
             "duration_s": cyc.duration_s, "moving_time_s": cyc.moving_time_s,
-            "distance_m": cyc.distance_m}
+            "distance_m": cyc.distance_m, "warnings": list(study.warnings)}
     lines = [f"{name} ({cyc.duration_s:g} s, {cyc.distance_m / 1000:.2f} km) on ISO 8608 class "
              f"{letter}, {study.realizations} road realizations, seed {seed}; each model's own "
              f"total, stops included"]

@@ -34,7 +34,8 @@ from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
 from regensus.solvers.stochastic import expected_total_power_vs_speed
 from regensus.studies.drive import DEFAULT_CYCLE_STEP_S, DriveSetup, build_models
-from regensus.studies.montecarlo import confidence_interval
+from regensus.studies.montecarlo import (ConfidenceInterval, confidence_interval,
+                                          separation_warnings)
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 __all__ = ["DEFAULT_CYCLE_STEP_S", "PAPER_CLASSES", "PAPER_CYCLES", "PAPER_DRIVES", "PAPER_ROADS",
@@ -71,7 +72,8 @@ class CycleCase:
         Cycle-averaged power of each realization over the whole cycle (stops included) and
         over the moving time [W].
     mean_total_power_w, ci_low_w, ci_high_w : float
-        Mean over the realizations, stops included, and its confidence interval [W].
+        Mean over the realizations, stops included, and its confidence interval (log scale,
+        never below zero: :func:`~regensus.studies.montecarlo.confidence_interval`) [W].
     mean_moving_power_w, ci_moving_low_w, ci_moving_high_w : float
         The same over the moving time [W].
     expected_total_power_w, expected_moving_power_w : float
@@ -143,6 +145,10 @@ class CycleStudy:
         The drives as specified.
     monte_carlo : MonteCarloSpec
         The Monte Carlo run as specified.
+    warnings : tuple of str, optional
+        One line per (road class, cycle) and pair of models whose vehicle-scaled intervals
+        of the total power overlap, with the realizations that would separate them
+        (:func:`~regensus.studies.montecarlo.separation_warnings`); default none.
     """
 
     cases: dict
@@ -152,6 +158,7 @@ class CycleStudy:
     roads: tuple
     drives: tuple
     monte_carlo: MonteCarloSpec
+    warnings: tuple = ()
 
     @property
     def road_classes(self) -> tuple:
@@ -290,9 +297,27 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     for j, model in enumerate(model_objs):
         cases.update(_model_cases(setup, j, roads, rows[:, :, j, :], monte_carlo.confidence))
     cycles = {drive.name: drive.cycle for drive in setup.drives}
-    return CycleStudy(cases=cases, model_names=tuple(m.name for m in model_objs),
-                      step_s=float(setup.drives[0].step_s), cycles=cycles, roads=roads,
-                      drives=drives, monte_carlo=monte_carlo)
+    names = tuple(m.name for m in model_objs)
+    return CycleStudy(cases=cases, model_names=names, step_s=float(setup.drives[0].step_s),
+                      cycles=cycles, roads=roads, drives=drives, monte_carlo=monte_carlo,
+                      warnings=_separation_warnings(cases, roads, tuple(cycles), names))
+
+
+def _separation_warnings(cases: dict, roads: tuple, cycle_names: tuple,
+                         model_names: tuple) -> tuple:
+    """The overlapping model pairs of each (road class, cycle), on the total power."""
+    lines = []
+    for road in roads:
+        for cycle_name in cycle_names:
+            found = {m: cases[(road.road_class, cycle_name, m)] for m in model_names}
+            intervals = {m: ConfidenceInterval(c.mean_total_power_w, c.ci_low_w, c.ci_high_w,
+                                               c.confidence, c.realizations_w.size,
+                                               float(np.std(c.realizations_w, ddof=1)))
+                         for m, c in found.items()}
+            scales = {m: c.vehicle_scale for m, c in found.items()}
+            lines += [f"{cycle_name} on class {road.road_class}: {line}"
+                      for line in separation_warnings(intervals, scales)]
+    return tuple(lines)
 
 
 def _cycle_energies_j(run) -> tuple[float, float]:

@@ -4,6 +4,10 @@ A Monte Carlo study of harvested power drives every model along every drive over
 realization of one random road. What that takes is the same for a constant speed and a
 driving cycle, so it is done once, here (:class:`DriveSetup`):
 
+* the refusal of a drive too short to average over: a constant speed's averaging time, a
+  cycle's duration and the start transient must each last at least
+  :data:`MIN_TIME_CONSTANTS` time constants of the slowest mode (1 / its decay rate),
+  else the error names the shortest that would do;
 * the time grid of each drive at its step: a constant speed adds the start transient (until
   the slowest mode's envelope is below the drive's ``transient_tolerance``) before its
   averaging time; a cycle is sampled from its first to its last whole step;
@@ -42,13 +46,17 @@ from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 __all__ = [
     "DEFAULT_CYCLE_STEP_S",
     "DEFAULT_STEP_S",
+    "MIN_TIME_CONSTANTS",
     "ROAD_MARGIN_M",
     "DriveSetup",
     "PreparedDrive",
     "build_models",
+    "check_long_enough",
+    "check_transient_tolerance",
     "default_step_s",
     "prepare_drive",
     "slowest_decay_rate_1_per_s",
+    "slowest_time_constant_s",
     "stop_windows_s",
     "transient_time_s",
 ]
@@ -65,6 +73,12 @@ DEFAULT_STEP_S = 1e-3
 
 #: The road reaches this far beyond the front axle's last position [m].
 ROAD_MARGIN_M = 1.0
+
+#: A drive, its averaging time and its skipped start transient last at least this many time
+#: constants of the slowest mode (1 / its decay rate; 1.39 s for the paper's vehicle): a
+#: shorter time mean is one slow swing, not an average, and its spread across
+#: realizations says nothing about the power.
+MIN_TIME_CONSTANTS = 3
 
 # Samples per period of the road content that the default constant-speed step gives at least.
 _DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
@@ -101,6 +115,89 @@ def transient_time_s(model: SuspensionModel, tolerance: float) -> float:
         ``ln(1 / tolerance) / sigma``, sigma the slowest decay rate.
     """
     return math.log(1.0 / tolerance) / slowest_decay_rate_1_per_s(model)
+
+
+def slowest_time_constant_s(models: Sequence[SuspensionModel]) -> tuple[float, str]:
+    """The longest time constant ``1 / sigma`` over `models` [s], and the model it is of.
+
+    Parameters
+    ----------
+    models : sequence of SuspensionModel
+        At least one model.
+
+    Returns
+    -------
+    tau_s : float
+        The time constant [s].
+    model_name : str
+        The model with it.
+    """
+    taus = [(1.0 / slowest_decay_rate_1_per_s(m), m.name) for m in models]
+    return max(taus, key=lambda item: item[0])
+
+
+def _three_digits(x: float, up: bool) -> float:
+    """`x` rounded up (or down) to three significant digits, so the printed bound holds."""
+    scale = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return (math.ceil(x / scale - 1e-9) if up else math.floor(x / scale + 1e-9)) * scale
+
+
+def check_long_enough(name: str, value, duration_s: float,
+                      models: Sequence[SuspensionModel]) -> None:
+    """Refuse a time shorter than :data:`MIN_TIME_CONSTANTS` slowest time constants.
+
+    Parameters
+    ----------
+    name : str
+        What is checked, for the message (``"duration_s"``, ``"cycle"``).
+    value : object
+        Its value as given, for the message.
+    duration_s : float
+        The time it lasts [s].
+    models : sequence of SuspensionModel
+        The models driven (the slowest one counts).
+
+    Raises
+    ------
+    regensus.errors.InputError
+        ``NAME = VALUE: must last >= T s (...)``, T the shortest that would do (rounded up).
+    """
+    tau, model_name = slowest_time_constant_s(models)
+    shortest = MIN_TIME_CONSTANTS * tau
+    if duration_s < shortest:
+        lasts = "" if name == "duration_s" else f"; it lasts {duration_s:g} s"
+        raise checks.invalid(name, value, f"must last >= {_three_digits(shortest, True):g} s "
+                             f"({MIN_TIME_CONSTANTS} time constants of the slowest mode, "
+                             f"{tau:.3g} s in model {model_name}{lasts})")
+
+
+def check_transient_tolerance(tolerance: float) -> float:
+    """Refuse a start-transient tolerance that skips fewer than :data:`MIN_TIME_CONSTANTS`
+    time constants (``ln(1 / tolerance)`` of them are skipped).
+
+    Parameters
+    ----------
+    tolerance : float
+        The envelope of the slowest mode at which the transient counts as over, in (0, 1).
+
+    Returns
+    -------
+    float
+        `tolerance`.
+
+    Raises
+    ------
+    regensus.errors.InputError
+        ``transient_tolerance = X: must be <= B (...)``, B the largest that would do.
+    """
+    tolerance = checks.in_interval("transient_tolerance", tolerance, 0.0, 1.0, closed="neither")
+    largest = math.exp(-MIN_TIME_CONSTANTS)
+    if tolerance > largest:
+        raise checks.invalid("transient_tolerance", tolerance,
+                             f"must be <= {_three_digits(largest, False):g} (a skipped start "
+                             f"transient of at least {MIN_TIME_CONSTANTS} time constants of "
+                             f"the slowest mode)")
+    return tolerance
 
 
 def build_models(names: str | Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:
@@ -250,7 +347,11 @@ def prepare_drive(drive: DriveSpec, road: RoadSpec,
                              "stopped vehicle harvests nothing)")
     step = default_step_s(drive, road)
     if drive.is_cycle:
-        return _prepare_cycle(drive, step)
+        prepared = _prepare_cycle(drive, step)
+        check_long_enough("cycle", prepared.name, prepared.cycle.duration_s, models)
+        return prepared
+    check_long_enough("duration_s", drive.duration_s, drive.duration_s, models)
+    check_transient_tolerance(drive.transient_tolerance)
     v = drive.speed_m_per_s
     settle = max(transient_time_s(m, drive.transient_tolerance) for m in models)
     n_settle = math.ceil(settle / step)

@@ -14,7 +14,7 @@ from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.drive import DriveSetup, build_models
-from regensus.studies.montecarlo import confidence_interval
+from regensus.studies.montecarlo import confidence_interval, separation_warnings
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 __all__ = ["RoadModelResult", "RoadStudy", "road_study"]
@@ -39,7 +39,8 @@ class RoadModelResult:
     mean_total_power_w : float, optional
         Monte Carlo: the mean over the realizations [W].
     ci_low_w, ci_high_w : float, optional
-        Monte Carlo: the Student-t confidence interval of that mean [W].
+        Monte Carlo: the confidence interval of that mean, on the log scale so never below
+        zero (:func:`~regensus.studies.montecarlo.confidence_interval`) [W].
     """
 
     model_name: str
@@ -74,6 +75,10 @@ class RoadStudy:
         step's grid [s]; default None.
     transient_s : float or None, optional
         Monte Carlo: the start transient skipped before the averaging [s]; default None.
+    warnings : tuple of str, optional
+        Monte Carlo: one line per pair of models whose vehicle-scaled intervals overlap,
+        with the realizations that would separate them
+        (:func:`~regensus.studies.montecarlo.separation_warnings`); default none.
     """
 
     results: dict
@@ -82,6 +87,7 @@ class RoadStudy:
     monte_carlo: MonteCarloSpec | None = None
     duration_s: float | None = None
     transient_s: float | None = None
+    warnings: tuple = ()
 
     @property
     def road_class(self) -> str:
@@ -123,7 +129,7 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
                parameters: ParameterSet | None = None,
                progress: Callable[[int, int], None] | None = None) -> RoadStudy:
     """Expected harvested power at a constant speed and, with a Monte Carlo spec, an estimate
-    from the time-domain simulator with its Student-t confidence interval.
+    from the time-domain simulator with its confidence interval (log scale, never below 0).
 
     Each realization drives the models from static equilibrium over a fresh road; the mean is
     taken over ``drive.duration_s`` after the start transient (the slowest mode's envelope
@@ -170,14 +176,17 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
         return RoadStudy(results=results, road=road, drive=drive)
     setup = DriveSetup(road, [drive], model_objs, params)
     rows = setup.monte_carlo(_mean_total_power_w, monte_carlo, progress)[:, 0, :, 0]
+    intervals = {}
     for j, model in enumerate(model_objs):
-        ci = confidence_interval(rows[:, j], monte_carlo.confidence)
+        ci = intervals[model.name] = confidence_interval(rows[:, j], monte_carlo.confidence)
         results[model.name] = dataclasses.replace(
             results[model.name], realizations_w=rows[:, j], mean_total_power_w=ci.mean,
             ci_low_w=ci.low, ci_high_w=ci.high)
     (prepared,) = setup.drives
+    warnings = separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals})
     return RoadStudy(results=results, road=road, drive=drive, monte_carlo=monte_carlo,
-                     duration_s=prepared.averaging_s, transient_s=prepared.transient_s)
+                     duration_s=prepared.averaging_s, transient_s=prepared.transient_s,
+                     warnings=tuple(warnings))
 
 
 def _mean_total_power_w(run) -> tuple[float]:

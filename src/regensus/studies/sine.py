@@ -34,7 +34,7 @@ from regensus.excitation.sine_road import SineRoad
 from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
-from regensus.studies.drive import transient_time_s
+from regensus.studies.drive import check_transient_tolerance, transient_time_s
 
 __all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "PAPER_SPEEDS_M_PER_S"]
 
@@ -142,7 +142,10 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
         Time method: average over at least this many whole periods and at least 2 s;
         default 20.
     transient_tolerance : float, optional
-        Envelope of the slowest mode at which the transient is over; default 1e-6.
+        Envelope of the slowest mode at which the transient is over, at most exp(-3)
+        (3 time constants skipped, :data:`~regensus.studies.drive.MIN_TIME_CONSTANTS`);
+        default 1e-6. The averaging needs no such bound: after the transient the
+        response is periodic, and a mean over whole periods of it is exact.
     progress : callable, optional
         ``progress(done, total)`` over the (model, speed) cases: once with 0 before the
         first, then after each.
@@ -152,7 +155,7 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     SineStudy
     """
     v = _check(speeds_m_per_s, amplitude_m, wavelength_m, method)
-    checks.in_interval("transient_tolerance", transient_tolerance, 0.0, 1.0, closed="neither")
+    check_transient_tolerance(transient_tolerance)
     checks.integer("samples_per_period", samples_per_period, minimum=8)
     checks.integer("averaging_periods", averaging_periods, minimum=1)
     names = (models,) if isinstance(models, str) else tuple(models)

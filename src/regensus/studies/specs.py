@@ -187,6 +187,9 @@ class DriveSpec:
     duration_s : float, optional
         Constant speed: averaging time after the start transient [s], > 0; default
         :data:`DEFAULT_DURATION_S` (60 s). Must be None for a cycle (it sets its duration).
+        A Monte Carlo run refuses one shorter than 3 time constants of the slowest mode
+        (:data:`regensus.studies.drive.MIN_TIME_CONSTANTS`; 4.17 s for the paper's vehicle),
+        and a cycle that lasts less.
     cycle : str or DrivingCycle, optional
         A built-in cycle name (NEDC, HWFET, UDDS, FTP-75; stored in its canonical
         spelling and loaded when first driven), the path of a CSV cycle file (read once,
@@ -198,7 +201,8 @@ class DriveSpec:
         (:func:`regensus.studies.drive.default_step_s`).
     transient_tolerance : float, optional
         Constant speed: the averaging starts when the slowest mode's envelope has fallen
-        below this, in (0, 1); default 1e-6.
+        below this, in (0, 1); default 1e-6. A Monte Carlo run refuses one above exp(-3)
+        (a start transient of fewer than 3 time constants).
 
     Raises
     ------
@@ -320,7 +324,8 @@ class MonteCarloSpec(_FieldsDict):
     seed : int, optional
         Non-negative seed of every realization; default 1.
     confidence : float, optional
-        Level of the Student-t interval of the mean, in (0, 1); default 0.99.
+        Level of the confidence interval of the mean (log scale, never below zero:
+        :func:`regensus.studies.montecarlo.confidence_interval`), in (0, 1); default 0.99.
     workers : int, optional
         Worker processes, >= 1; default None (one per core, at most 8).
 
