@@ -35,6 +35,7 @@ __all__ = [
     "BUILTIN_CYCLE_NAMES",
     "FTP75_REPEAT_DURATION_S",
     "KM_PER_H_PER_M_PER_S",
+    "MAX_SPEED_M_PER_S",
     "NEDC_ECE15_BREAKPOINTS_S_KM_PER_H",
     "NEDC_EUDC_BREAKPOINTS_S_KM_PER_H",
     "NEDC_EUDC_START_S",
@@ -46,6 +47,11 @@ __all__ = [
 
 #: Speed conversion: 1 m/s is 3.6 km/h.
 KM_PER_H_PER_M_PER_S = 3.6
+
+#: Highest speed a driving cycle or speed trace may reach [m/s]: 150 m/s is 540 km/h, above
+#: any road vehicle's top speed; a faster trace is a file in the wrong unit (km/h values in
+#: the m/s column) or junk, and its distance would overflow.
+MAX_SPEED_M_PER_S = 150.0
 
 #: UN ECE R83 ECE-15 urban cycle, breakpoints (time s, speed km/h), 195 s.
 NEDC_ECE15_BREAKPOINTS_S_KM_PER_H: tuple[tuple[float, float], ...] = (
@@ -247,6 +253,8 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
                        f"{previous_line}): times must increase strictly")
         if v < 0.0:
             raise fail(f"line {line}, {speed_column}", v, "must be >= 0")
+        if v * to_m_per_s > MAX_SPEED_M_PER_S:
+            raise fail(f"line {line}, {speed_column}", v, _too_fast_rule(speed_column))
         times.append(t)
         speeds.append(v * to_m_per_s)
         previous_line = line
@@ -254,6 +262,15 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
         raise fail(f"line {reader.line_num}, data rows", len(times),
                    "must be at least 2 (a cycle needs two samples)")
     return np.array(times), np.array(speeds)
+
+
+def _too_fast_rule(column: str) -> str:
+    """The rule a speed above :data:`MAX_SPEED_M_PER_S` breaks, in the column's unit."""
+    if column == "speed_km_per_h":
+        return (f"must be at most {MAX_SPEED_M_PER_S * KM_PER_H_PER_M_PER_S:g} "
+                f"({MAX_SPEED_M_PER_S:g} m/s)")
+    return (f"must be at most {MAX_SPEED_M_PER_S:g} ({MAX_SPEED_M_PER_S * KM_PER_H_PER_M_PER_S:g} "
+            "km/h; for speeds in km/h name the column speed_km_per_h)")
 
 
 def _read_text(path: Path, fail) -> str:

@@ -36,6 +36,7 @@ from regensus.atomic import atomic_write_text
 from regensus.errors import InputError
 from regensus.excitation.cycle_data import (
     BUILTIN_CYCLE_NAMES,
+    MAX_SPEED_M_PER_S,
     builtin_trace,
     canonical_cycle_name,
     format_cycle_csv,
@@ -66,7 +67,8 @@ def check_speed_samples(time_s, speed_m_per_s, what: str) -> tuple[np.ndarray, n
     time_s : array_like of float, shape (n,)
         Sample times [s]: finite, strictly increasing, ``n >= 2``.
     speed_m_per_s : array_like of float, shape (n,)
-        Speeds at those times [m/s]: finite and >= 0.
+        Speeds at those times [m/s]: finite, >= 0 and at most
+        :data:`~regensus.excitation.cycle_data.MAX_SPEED_M_PER_S` (150 m/s).
     what : str
         What the samples belong to, starting each error message (``"cycle 'NEDC'"``,
         ``"speed trace"``).
@@ -92,7 +94,8 @@ def check_speed_samples(time_s, speed_m_per_s, what: str) -> tuple[np.ndarray, n
         bad = np.flatnonzero(~np.isfinite(array))
         if bad.size:
             raise checks.invalid(f"{what} {name}[{bad[0]}]", array[bad[0]], "must be finite")
-    bad = np.flatnonzero(np.diff(time_s) <= 0.0)
+    with np.errstate(over="ignore"):  # a step that overflows is > 0; the span is checked below
+        bad = np.flatnonzero(np.diff(time_s) <= 0.0)
     if bad.size:
         i = bad[0] + 1
         raise checks.invalid(f"{what} time_s[{i}]", time_s[i], f"must be greater than time_s[{i - 1}] "
@@ -100,6 +103,14 @@ def check_speed_samples(time_s, speed_m_per_s, what: str) -> tuple[np.ndarray, n
     bad = np.flatnonzero(speed < 0.0)
     if bad.size:
         raise checks.invalid(f"{what} speed_m_per_s[{bad[0]}]", speed[bad[0]], "must be >= 0")
+    bad = np.flatnonzero(speed > MAX_SPEED_M_PER_S)
+    if bad.size:
+        raise checks.invalid(f"{what} speed_m_per_s[{bad[0]}]", speed[bad[0]],
+                             f"must be at most {MAX_SPEED_M_PER_S:g} (a road vehicle's speed)")
+    duration_s = float(time_s[-1]) - float(time_s[0])  # Python floats: inf, not a warning
+    if not np.isfinite(duration_s):
+        # Finite times whose span overflows (e.g. -1e308 to 1e308): no distance exists.
+        raise checks.invalid(f"{what} duration_s", duration_s, "must be finite")
     return time_s, speed
 
 
