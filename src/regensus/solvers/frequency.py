@@ -22,6 +22,7 @@ from scipy.signal import find_peaks
 from regensus import checks
 from regensus.model.assembly import SuspensionModel
 from regensus.model.energy import ExtendedLayout, dissipation_terms, harvested_power_terms, road_power_term
+from regensus.solvers.resonance import resonance_samples
 
 __all__ = [
     "HarmonicResponse",
@@ -35,6 +36,7 @@ __all__ = [
     "current_transfer",
     "power_transmissibility",
     "locate_peaks",
+    "main_power_peak",
 ]
 
 #: Largest frequency grid accepted (memory grows with it).
@@ -365,7 +367,9 @@ class PowerTransmissibility:
     total_w_per_m2 : ndarray
         Sum over the RSAs.
     peaks : tuple of Peak
-        Local maxima of the total, located precisely, highest first.
+        Local maxima of the total inside the grid's range, located precisely, highest first
+        (found on the grid and around every resonance of the model, so a coarse grid does not
+        miss or misplace them).
     excitation : str
         What was excited (a wheel name, or ``"custom"``).
     """
@@ -393,7 +397,8 @@ def _total_per_unit(model: SuspensionModel, Y_unit: np.ndarray, reference: float
     return total
 
 
-def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None) -> tuple[Peak, ...]:
+def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None,
+                 min_height: float | None = None) -> tuple[Peak, ...]:
     """Local maxima of a sampled curve, highest first.
 
     With `evaluate` (a function of frequency), each grid maximum is refined by a bounded
@@ -407,6 +412,8 @@ def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None) ->
         The curve at those frequencies.
     evaluate : callable, optional
         ``evaluate(f_hz) -> float``, the curve anywhere; default None (parabola).
+    min_height : float, optional
+        Only the sampled maxima at least this high are located; default None (all).
 
     Returns
     -------
@@ -415,6 +422,8 @@ def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None) ->
     f = np.asarray(frequency_hz, dtype=float)
     v = np.asarray(values, dtype=float)
     indices, _ = find_peaks(v)
+    if min_height is not None:
+        indices = indices[v[indices] >= min_height]
     objective = (lambda x: -evaluate(x)) if evaluate is not None else None
     peaks = []
     for k in indices:
@@ -435,6 +444,67 @@ def locate_peaks(frequency_hz: np.ndarray, values: np.ndarray, evaluate=None) ->
     return tuple(sorted(peaks, key=lambda p: -p.total_w_per_m2))
 
 
+def _resolved_samples(model: SuspensionModel, Y: np.ndarray, reference: float, f: np.ndarray,
+                      total: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The grid and its total merged with samples resolving every resonance in its range."""
+    extra = resonance_samples(model, float(f.min()), float(f.max()))
+    extra = extra[~np.isin(extra, f)]
+    if not extra.size:
+        return f, total
+    extra_total = harmonic_response(model, extra, Y).mean_harvested_power_w.sum(axis=1) / reference
+    order = np.argsort(np.concatenate([f, extra]), kind="stable")
+    return np.concatenate([f, extra])[order], np.concatenate([total, extra_total])[order]
+
+
+def _peaks_resolved(model: SuspensionModel, Y: np.ndarray, reference: float, f: np.ndarray,
+                    total: np.ndarray) -> tuple[Peak, ...]:
+    """Peaks of the total on the grid merged with samples resolving every resonance."""
+    f, total = _resolved_samples(model, Y, reference, f, total)
+    return locate_peaks(f, total, _total_per_unit(model, Y, reference))
+
+
+def main_power_peak(model: SuspensionModel, fmin_hz: float = 0.0, fmax_hz: float = 25.0,
+                    points: int = 201, wheel: str | None = None) -> Peak:
+    """The highest peak of the total power transmissibility in a band, located precisely.
+
+    The same peak as ``power_transmissibility(...).main_peak`` on any grid of the band,
+    found with less work: the band is sampled on a grid and around every resonance, and only
+    the sampled maxima within 5 % of the highest are refined.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        The model.
+    fmin_hz, fmax_hz : float, optional
+        The band [Hz]; default 0 to 25.
+    points : int, optional
+        Points of the linear grid added to the resonance samples; default 201.
+    wheel : str, optional
+        The excited wheel; default the paper's (:func:`default_excited_wheel`).
+
+    Returns
+    -------
+    Peak
+
+    Raises
+    ------
+    InputError
+        If the band holds no peak, or a bound or `points` breaks its rule.
+    """
+    f = frequency_grid(fmin_hz, fmax_hz, points)
+    name = wheel if wheel is not None else default_excited_wheel(model)
+    Y = _wheel_inputs(model, 1, name)[0]
+    total = harmonic_response(model, f, Y).mean_harvested_power_w.sum(axis=1)
+    samples, values = _resolved_samples(model, Y, 1.0, f, total)
+    indices, _ = find_peaks(values)
+    if not indices.size:
+        raise checks.invalid("frequency band", f"{fmin_hz:g} to {fmax_hz:g} Hz",
+                             "must contain a power peak (widen it)")
+    highest = float(values[indices].max())
+    peaks = locate_peaks(samples, values, _total_per_unit(model, Y, 1.0), min_height=0.95 * highest)
+    return peaks[0]
+
+
 def power_transmissibility(model: SuspensionModel, frequency_hz=None, wheel: str | None = None,
                            wheel_amplitudes_m=None, refine_peaks: bool = True) -> PowerTransmissibility:
     """Power output transmissibility of each RSA and in total (Figs 7, 8, 12, 13).
@@ -451,7 +521,15 @@ def power_transmissibility(model: SuspensionModel, frequency_hz=None, wheel: str
         Instead of `wheel`: any complex amplitudes per wheel; powers are divided by the
         largest squared amplitude.
     refine_peaks : bool
-        Locate peaks between grid points by a bounded search (default True).
+        Locate peaks between grid points by a bounded search, on the grid and around every
+        resonance of the model inside the grid's range (default True: the peaks are right
+        whatever the grid). False: a parabola through the grid's own maxima.
+
+    Returns
+    -------
+    PowerTransmissibility
+        On the grid `frequency_hz`; see :func:`regensus.solvers.resonance.grid_resolution`
+        for whether that grid resolves the curve.
     """
     f = frequency_axis(frequency_hz)
     if wheel_amplitudes_m is None:
@@ -470,8 +548,10 @@ def power_transmissibility(model: SuspensionModel, frequency_hz=None, wheel: str
     response = harmonic_response(model, f, Y)
     per_rsa = response.mean_harvested_power_w / reference
     total = per_rsa.sum(axis=1)
-    evaluate = _total_per_unit(model, Y, reference) if refine_peaks else None
-    peaks = locate_peaks(f, total, evaluate)
+    if refine_peaks:
+        peaks = _peaks_resolved(model, Y, reference, f, total)
+    else:
+        peaks = locate_peaks(f, total)
     return PowerTransmissibility(
         model_name=model.name,
         frequency_hz=f,
