@@ -137,6 +137,20 @@ def _write_freq(out, f, results: dict, cog) -> str:
     return f"wrote CSV and PNG files to {out}"
 
 
+def _coarse_grid_warnings(models_by_name: dict, f) -> list[str]:
+    """One line per distinct resonance the grid `f` cannot represent, naming the models."""
+    from regensus.solvers.frequency import MAX_FREQUENCY_POINTS
+    from regensus.solvers.resonance import grid_resolution
+
+    seen: dict[str, list[str]] = {}
+    for name, model in models_by_name.items():
+        coarse = grid_resolution(model, f)
+        if coarse is not None:
+            seen.setdefault(coarse.message(MAX_FREQUENCY_POINTS), []).append(name)
+    return [f"{', '.join(names)} model{'s' if len(names) > 1 else ''} "
+            f"(--fmin/--fmax/--points): {text}" for text, names in seen.items()]
+
+
 @click.command()
 @click.option("--model", "model_name", type=MODEL_OPTION, default="full",
               show_default=True, help="Model; 'all' compares them (Fig. 7).")
@@ -177,12 +191,13 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     if model_name == "all" and wheel is not None:
         raise checks.invalid("--wheel", wheel, "must not be combined with --model all (each "
                              "model is excited under its paper wheel: Q, F, FR)")
-    results = {}
+    results, built = {}, {}
     for name in names:
         model = build_model(name, params)
         if wheel is not None:
             model.corner_index(wheel)  # validates the name for this model
         results[name] = power_transmissibility(model, f, wheel=wheel)
+        built[name] = model
     if len(names) == 1:
         data = _transmissibility_dict(results[names[0]])
     else:
@@ -193,6 +208,11 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     for name, r in results.items():
         peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
         lines.append(f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}")
+    warnings = _coarse_grid_warnings(built, f)
+    if warnings and ctx.as_json:
+        data["warnings"] = warnings  # stdout stays one JSON object, stderr stays clean
+    for warning in [] if ctx.as_json else warnings:
+        click.echo(f"warning: {warning}", err=True)
     ctx.finish(data, lines, lambda out: _write_freq(out, f, results, cog))
 
 
@@ -252,6 +272,9 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
         "model": result.model_name,
         "target_peak_hz": result.target_peak_hz,
         "achieved_peak_hz": result.achieved_peak_hz,
+        "solutions": list(result.solutions),
+        "peak_jumps": [{"value": j.value, "below_hz": j.below_hz, "above_hz": j.above_hz}
+                       for j in result.jumps],
         "derived": result.parameters.to_dict()["derived"],
     }
     out = ctx.output_dir()
@@ -259,4 +282,14 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
         _write_calibration(out, data, model_name, parameter, ctx.parameters, result)
     ctx.emit(data, f"{result.parameter} = {result.value:.6g} puts the {result.model_name} model's "
                    f"main power peak at {result.achieved_peak_hz:.6g} Hz "
-                   f"(was {result.initial_value:.6g})")
+                   f"(was {result.initial_value:.6g})" + _other_solutions_text(result))
+
+
+def _other_solutions_text(result) -> str:
+    """What else solves the calibration, when the answer is not unique."""
+    others = result.other_solutions
+    if not others:
+        return ""
+    listed = ", ".join(f"{v:.6g}" for v in others)
+    return (f"; the nearest of {len(result.solutions)} solutions to the initial value, "
+            f"the others: {listed}")

@@ -3,6 +3,14 @@
 The flywheel inertia J_FW is missing from the paper's Table 2; the notes' default
 6.8e-3 kg m^2 is what puts the quarter model's main power-transmissibility peak at the
 8.6 Hz the paper reports, and :func:`calibrate_peak` recovers it.
+
+The main peak is not a monotonic, nor even a continuous, function of a parameter: as a
+stiffness grows, the wheel-hop peak rises in frequency and can lose its place as the highest
+peak to the body mode, so the main peak jumps between modes. The search therefore samples
+the parameter's whole range, subdivides wherever the peak moves by more than
+:data:`RESOLUTION_HZ` between neighbouring samples (down to :data:`JUMP_WIDTH` on the log
+scale, where a remaining step is a jump between modes), and solves in every stretch that
+crosses the target; a crossing at a jump is not a solution.
 """
 
 from __future__ import annotations
@@ -13,12 +21,22 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from regensus.errors import InputError
-from regensus.solvers.frequency import frequency_grid, power_transmissibility
+from regensus import checks
+from regensus.errors import InputError, RegensusError
+from regensus.solvers.frequency import main_power_peak
 from regensus.model.assembly import build_model
 from regensus.parameters import ParameterSet, split_dotted
 
-__all__ = ["CalibrationResult", "main_peak_hz", "calibrate_peak"]
+__all__ = ["CalibrationResult", "PeakJump", "main_peak_hz", "calibrate_peak"]
+
+#: Largest move of the main peak between neighbouring samples without subdividing [Hz].
+RESOLUTION_HZ = 0.2
+#: Width on the natural-log scale of the parameter below which a step is a jump.
+JUMP_WIDTH = 1e-6
+#: A parameter whose range moves the main peak by less than this does not move it [Hz].
+NO_MOVE_HZ = 1e-3
+#: Largest distance of the reached peak from the target that counts as solved [Hz].
+ACCEPT_HZ = 1e-3
 
 
 @dataclass(frozen=True)
@@ -39,6 +57,11 @@ class CalibrationResult:
         The model calibrated.
     parameters : ParameterSet
         The parameters with the solved value.
+    solutions : tuple of float
+        Every value in the searched range that puts the main peak at the target, ascending
+        (`value` is the one nearest `initial_value` on the log scale); default ``()``.
+    jumps : tuple of PeakJump
+        Where the main peak jumps between modes in the searched range; default ``()``.
     """
 
     parameter: str
@@ -48,11 +71,38 @@ class CalibrationResult:
     achieved_peak_hz: float
     model_name: str
     parameters: ParameterSet
+    solutions: tuple = ()
+    jumps: tuple = ()
+
+    @property
+    def other_solutions(self) -> tuple:
+        """The solutions other than `value`, ascending."""
+        return tuple(v for v in self.solutions if v != self.value)
+
+
+@dataclass(frozen=True)
+class PeakJump:
+    """A value of the parameter where the main peak jumps from one mode to another.
+
+    Parameters
+    ----------
+    value : float
+        Where (in the parameter's unit).
+    below_hz, above_hz : float
+        The main peak just below and just above that value [Hz].
+    """
+
+    value: float
+    below_hz: float
+    above_hz: float
 
 
 def main_peak_hz(model_name: str, parameters: ParameterSet, fmax_hz: float = 25.0,
-                 points: int = 501) -> float:
+                 points: int = 201) -> float:
     """Frequency of the highest peak of the total power transmissibility [Hz].
+
+    Located on a grid and around every resonance of the model
+    (:func:`regensus.solvers.frequency.main_power_peak`), so `points` does not decide it.
 
     Parameters
     ----------
@@ -61,27 +111,29 @@ def main_peak_hz(model_name: str, parameters: ParameterSet, fmax_hz: float = 25.
     parameters : ParameterSet
         Vehicle and harvester.
     fmax_hz : float, optional
-        Top of the frequency grid searched [Hz]; default 25.
+        Top of the frequency band searched [Hz]; default 25.
     points : int, optional
-        Points of the grid; default 501.
+        Points of the grid added to the resonance samples; default 201.
 
     Returns
     -------
     float
     """
     model = build_model(model_name, parameters)
-    result = power_transmissibility(model, frequency_grid(0.0, fmax_hz, points))
-    return result.main_peak.frequency_hz
+    return main_power_peak(model, 0.0, fmax_hz, points).frequency_hz
 
 
 def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
                    parameter: str = "harvester.flywheel_inertia_kg_m2",
                    parameters: ParameterSet | None = None, span: float = 100.0,
-                   tolerance_hz: float = 1e-6) -> CalibrationResult:
+                   tolerance_hz: float = 1e-6, samples: int = 73) -> CalibrationResult:
     """Solve for `parameter` so that the main power peak of `model_name` is at the target.
 
-    The root is bracketed in [value / span, value * span] around the current value, on a
-    logarithmic scale, and found by Brent's method.
+    The range [value / span, value * span] around the current value is sampled on a
+    logarithmic scale and refined where the main peak moves fast; every stretch where the
+    peak crosses the target continuously is solved by Brent's method (a crossing at a jump
+    of the main peak between modes is not a solution). Of all the solutions, the one nearest
+    the current value (on the log scale) is returned; the others are in ``solutions``.
 
     Parameters
     ----------
@@ -94,10 +146,13 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
     parameters : ParameterSet, optional
         The starting parameters; default the paper's.
     span : float, optional
-        The bracket is the current value divided and multiplied by this; default 100.
+        The range searched is the current value divided and multiplied by this (> 1);
+        default 100.
     tolerance_hz : float, optional
         Largest accepted distance of the reached peak from the target [Hz] (at least
         1e-3 Hz); default 1e-6.
+    samples : int, optional
+        Samples of the range before refinement (>= 3); default 73.
 
     Returns
     -------
@@ -106,38 +161,139 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
     Raises
     ------
     InputError
-        If the target is not a finite positive frequency below 25 Hz, or no value in the
-        bracket reaches it.
+        If the target is not a finite positive frequency below 25 Hz, the parameter does
+        not move the main peak, or no value in the range puts the peak at the target.
     """
     if not math.isfinite(target_peak_hz) or not 0 < target_peak_hz < 25.0:
         raise InputError(f"target_peak_hz = {target_peak_hz!r}: must lie in (0, 25) Hz")
+    span = checks.finite("span", span)
+    if span <= 1:
+        raise checks.invalid("span", span, "must be a finite number > 1")
+    samples = checks.integer("samples", samples, minimum=3, maximum=10_000)
     params = parameters if parameters is not None else ParameterSet()
-    section, key = split_dotted(parameter)
     initial = params.get(parameter)
-    if not isinstance(initial, (int, float)) or initial <= 0:
+    if not isinstance(initial, (int, float)) or isinstance(initial, bool) or initial <= 0:
         raise InputError(f"parameter {parameter} = {initial!r}: calibration needs a positive "
                          f"numeric parameter")
-    fmax = 25.0
+    search = _PeakSearch(model_name, parameter, params, float(target_peak_hz),
+                         max(tolerance_hz, ACCEPT_HZ))
+    search.explore(np.linspace(math.log(initial / span), math.log(initial * span), samples))
+    if not search.solutions:
+        raise search.failure()
+    log_initial = math.log(initial)
+    chosen = min(search.solutions, key=lambda x: (abs(x - log_initial), x))
+    solved = search.with_value(chosen)
+    return CalibrationResult(
+        parameter, float(math.exp(chosen)), float(initial), float(target_peak_hz),
+        float(search.peak(chosen)), model_name, solved,
+        solutions=tuple(sorted(float(math.exp(x)) for x in search.solutions)),
+        jumps=tuple(search.jumps))
 
-    def with_value(log_value: float) -> ParameterSet:
-        return params.updated({section: {key: float(np.exp(log_value))}})
 
-    def residual(log_value: float) -> float:
-        return main_peak_hz(model_name, with_value(log_value), fmax) - target_peak_hz
+class _PeakSearch:
+    """The main peak as a function of the log of one parameter, explored for the target."""
 
-    lo, hi = math.log(initial / span), math.log(initial * span)
-    r_lo, r_hi = residual(lo), residual(hi)
-    if r_lo * r_hi > 0:
-        raise InputError(
-            f"target_peak_hz = {target_peak_hz!r}: {parameter} in [{initial / span:.4g}, "
-            f"{initial * span:.4g}] moves the {model_name} model's main peak only between "
-            f"{r_lo + target_peak_hz:.4g} and {r_hi + target_peak_hz:.4g} Hz")
-    log_value = brentq(residual, lo, hi, xtol=1e-12, rtol=1e-12)
-    solved = with_value(log_value)
-    achieved = main_peak_hz(model_name, solved, fmax)
-    if abs(achieved - target_peak_hz) > max(tolerance_hz, 1e-3):
-        raise InputError(
-            f"target_peak_hz = {target_peak_hz!r}: the main peak jumps between modes near "
-            f"{parameter} = {math.exp(log_value):.6g}; closest reached {achieved:.6g} Hz")
-    return CalibrationResult(parameter, float(math.exp(log_value)), float(initial),
-                             float(target_peak_hz), float(achieved), model_name, solved)
+    def __init__(self, model_name, parameter, params, target_hz, accept_hz):
+        self.model_name, self.parameter, self.params = model_name, parameter, params
+        self.section, self.key = split_dotted(parameter)
+        self.target, self.accept = target_hz, accept_hz
+        self.solutions: list[float] = []
+        self.jumps: list[PeakJump] = []
+        self.stretches: list[tuple[float, float]] = []  # (lowest, highest) peak per stretch
+        self.peaks: list[float] = []
+        self.valid: list[float] = []  # log values that gave a peak
+
+    def with_value(self, log_value: float) -> ParameterSet:
+        return self.params.updated({self.section: {self.key: float(np.exp(log_value))}})
+
+    def peak(self, log_value: float) -> float:
+        """The main peak [Hz], NaN where the value gives no valid model or no peak."""
+        try:
+            value = main_peak_hz(self.model_name, self.with_value(log_value))
+        except RegensusError:  # outside the parameter's valid range, or no peak below 25 Hz
+            return math.nan
+        self.peaks.append(value)
+        self.valid.append(log_value)
+        return value
+
+    def explore(self, xs: np.ndarray) -> None:
+        ps = [self.peak(float(x)) for x in xs]
+        finite = [p for p in ps if math.isfinite(p)]
+        if not finite:
+            raise checks.invalid("parameter", self.parameter,
+                                 f"gives no valid {self.model_name} model with a power peak "
+                                 f"below 25 Hz for any value from {math.exp(xs[0]):.4g} to "
+                                 f"{math.exp(xs[-1]):.4g}")
+        if max(finite) - min(finite) < NO_MOVE_HZ:
+            lo, hi = self.searched()
+            raise checks.invalid(
+                "parameter", self.parameter,
+                f"does not move the {self.model_name} model's main peak (it stays at "
+                f"{finite[0]:.4g} Hz for every value from {lo:.4g} to {hi:.4g}); choose a "
+                f"parameter that does")
+        low = high = None
+        for a, b, pa, pb in zip(xs[:-1], xs[1:], ps[:-1], ps[1:]):
+            if not (math.isfinite(pa) and math.isfinite(pb)):
+                low, high = self._close_stretch(low, high)
+                continue
+            low, high = self._interval(float(a), float(b), pa, pb, low, high)
+        self._close_stretch(low, high)
+
+    def _close_stretch(self, low, high):
+        if low is not None:
+            self.stretches.append((low, high))
+        return None, None
+
+    def _interval(self, a, b, pa, pb, low, high):
+        """Explore [a, b] (log values) depth first; returns the open stretch's peak range."""
+        stack = [(a, b, pa, pb)]
+        while stack:
+            a, b, pa, pb = stack.pop()
+            if abs(pb - pa) > RESOLUTION_HZ and b - a > JUMP_WIDTH:
+                m = 0.5 * (a + b)
+                pm = self.peak(m)
+                if math.isfinite(pm):
+                    stack.extend([(m, b, pm, pb), (a, m, pa, pm)])  # left half explored first
+                continue
+            low = pa if low is None else min(low, pa)
+            high = pa if high is None else max(high, pa)
+            if abs(pb - pa) > RESOLUTION_HZ:
+                # A step that stays at any width: the main peak changes mode here.
+                self.jumps.append(PeakJump(float(math.exp(a)), pa, pb))
+                self.stretches.append((low, high))
+                low = high = pb
+                continue
+            low, high = min(low, pb), max(high, pb)
+            if (pa - self.target) * (pb - self.target) <= 0:
+                self._solve(a, b, pa)
+        return low, high
+
+    def _solve(self, a: float, b: float, pa: float) -> None:
+        if pa == self.target:
+            x = a
+        else:
+            x = brentq(lambda v: self.peak(v) - self.target, a, b, xtol=1e-10, rtol=1e-10)
+        if abs(self.peak(x) - self.target) > self.accept:
+            # A crossing at a step the subdivision could not tell from a jump.
+            self.jumps.append(PeakJump(float(math.exp(x)), self.peak(a), self.peak(b)))
+        elif not self.solutions or abs(x - self.solutions[-1]) > 1e-7:
+            self.solutions.append(x)
+
+    def searched(self) -> tuple[float, float]:
+        """The lowest and highest value that gave a peak (in the parameter's unit)."""
+        return math.exp(min(self.valid)), math.exp(max(self.valid))
+
+    def failure(self) -> InputError:
+        """The error when no value reaches the target: what the range reaches instead."""
+        lo, hi = self.searched()
+        where = (f"{self.parameter} in [{lo:.4g}, {hi:.4g}] moves the {self.model_name} "
+                 f"model's main peak only between {min(self.peaks):.4g} and "
+                 f"{max(self.peaks):.4g} Hz")
+        if min(self.peaks) < self.target < max(self.peaks):
+            reached = ", ".join(f"{a:.4g} to {b:.4g}" for a, b in self.stretches)
+            where += f", and never at the target: it reaches {reached} Hz"
+        if self.jumps and min(self.peaks) < self.target < max(self.peaks):
+            jumps = "; ".join(f"from {j.below_hz:.4g} to {j.above_hz:.4g} Hz at {j.value:.4g}"
+                              for j in self.jumps)
+            where += f" and jumps between modes {jumps}"
+        return checks.invalid("target_peak_hz", self.target, where)
