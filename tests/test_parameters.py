@@ -150,14 +150,14 @@ def test_every_key_has_a_rule():
 @pytest.mark.parametrize("key", POSITIVE_VEHICLE)
 @pytest.mark.parametrize("value", BAD_POSITIVE)
 def test_vehicle_positive(key, value):
-    with pytest.raises(ParameterError, match=rf"vehicle\.{key} = .*> 0"):
+    with pytest.raises(ParameterError, match=rf"^vehicle\.{key} = .*: must lie in \[[^,]+, [^\]]+\]"):
         VehicleParameters().with_values(**{key: value})
 
 
 @pytest.mark.parametrize("key", POSITIVE_HARVESTER)
 @pytest.mark.parametrize("value", BAD_POSITIVE)
 def test_harvester_positive(key, value):
-    with pytest.raises(ParameterError, match=rf"harvester\.{key} = .*> 0"):
+    with pytest.raises(ParameterError, match=rf"^harvester\.{key} = .*: must lie in \[[^,]+, [^\]]+\]"):
         HarvesterParameters().with_values(**{key: value})
 
 
@@ -165,7 +165,7 @@ def test_harvester_positive(key, value):
 def test_vehicle_dampings_non_negative(key):
     assert getattr(VehicleParameters().with_values(**{key: 0.0}), key) == 0.0
     for value in (-1e-9, math.nan, math.inf):
-        with pytest.raises(ParameterError, match=rf"vehicle\.{key} = .*>= 0"):
+        with pytest.raises(ParameterError, match=rf"^vehicle\.{key} = .*: must lie in \[0, "):
             VehicleParameters().with_values(**{key: value})
 
 
@@ -250,7 +250,7 @@ def test_with_assignments_in_order():
     ("load_resistance_ohm=20", r"^--set = 'load_resistance_ohm': must be written .* section vehicle or harvester"),
     ("vehicel.body_mass_kg=1", r"^--set = 'vehicel\.body_mass_kg': .*section vehicle or harvester"),
     ("harvester.load_resistanse_ohm=20", r"^--set = 'harvester\.load_resistanse_ohm': .*did you mean 'harvester\.load_resistance_ohm'"),
-    ("vehicle.body_mass_kg=0", r"^--set vehicle\.body_mass_kg = 0\.0: must be a finite number > 0$"),
+    ("vehicle.body_mass_kg=0", r"^--set vehicle\.body_mass_kg = 0\.0: must lie in \[0\.1, 1e\+06\] kg \(.*\)$"),
     ("vehicle.body_mass_kg=abc", r"^--set vehicle\.body_mass_kg = 'abc': must be a number$"),
 ])
 def test_bad_assignments(text, match):
@@ -336,7 +336,7 @@ def test_toml_errors(tmp_path):
     with pytest.raises(ParameterError, match=r"^vehicle file .*k\.toml, parameter = 'vehicle\.wheel_mass': .*did you mean 'vehicle\.wheel_mass_kg'"):
         ParameterSet.from_toml(unknown_key)
     negative = write_toml(tmp_path / "n.toml", "vehicle", {"wheel_mass_kg": -40.0})
-    with pytest.raises(ParameterError, match=r"^vehicle file .*n\.toml, vehicle\.wheel_mass_kg = -40\.0: must be a finite number > 0$"):
+    with pytest.raises(ParameterError, match=r"^vehicle file .*n\.toml, vehicle\.wheel_mass_kg = -40\.0: must lie in \[0\.1, 10000\] kg \(.*\)$"):
         ParameterSet.from_toml(negative)
     not_table = tmp_path / "nt.toml"
     not_table.write_text("vehicle = 3\n")

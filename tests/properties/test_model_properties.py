@@ -114,8 +114,5 @@ UNDAMPED_IN_RANGE = {
 
 
 @pytest.mark.skipif(not official_ranges(), reason="the package has no table of valid ranges")
-@pytest.mark.xfail(strict=True, reason="issue 9 item 1: the valid ranges let every damping be 0 "
-                   "with a near-zero generator constant, and assembly does not refuse the "
-                   "numerically undamped model (reported; remove this mark once refused)")
 def test_no_damping_anywhere_is_refused_or_stable():
     check_refused_or_stable(UNDAMPED_IN_RANGE)

@@ -6,19 +6,24 @@ from __future__ import annotations
 import dataclasses
 import functools
 import json
+import re
 from pathlib import Path
 
 import click
+import numpy as np
 
 from regensus import checks
 from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
 from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES
-from regensus.output.files import check_output_dir, prepare_output_dir, to_jsonable
+from regensus.output.files import check_output_dir, check_result, prepare_output_dir, to_jsonable
 
 __all__ = ["Context", "DeferredHelpOption", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band",
            "common_options", "models", "not_given", "road_options"]
+
+#: A number that is not finite, as Python or numpy print it in a text result.
+_NOT_FINITE_TEXT = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
 
 #: ``--model`` of commands that can run every model at once (``all``).
 MODEL_OPTION = click.Choice(MODEL_NAMES + ("all",))
@@ -217,7 +222,21 @@ class Context:
             What ``--json`` prints (arrays and numpy scalars are converted).
         text : str
             What is printed otherwise.
+
+        Raises
+        ------
+        InputError
+            If `data` holds a NaN, an infinity, or a negative power, variance or RMS, or
+            `text` prints a NaN or an infinity (see :func:`regensus.output.files.check_result`):
+            nothing is printed then.
         """
+        check_result(data)
+        match = _NOT_FINITE_TEXT.search(text) if not self.as_json else None
+        if match:
+            line = next(ln for ln in text.splitlines() if match.group(0) in ln)
+            raise checks.invalid("result", " ".join(line.split()),
+                                 "must print only finite numbers (the inputs are outside what "
+                                 "the model can compute: make the largest ones smaller)")
         if self.as_json:
             click.echo(json.dumps(to_jsonable(data)))
         else:
@@ -294,6 +313,10 @@ def common_options(func):
         ctx = Context(vehicle, harvester, assignments, as_json, out)
         if out is not None:
             check_output_dir(out)  # reject a bad --out before any work, creating nothing
-        return func(ctx, **kwargs)
+        # An overflow inside a study gives inf or NaN in its result, which Context.emit and
+        # the file writers refuse with one line; numpy's warning on the way would only add
+        # noise (and a source line of ours) to that message.
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            return func(ctx, **kwargs)
 
     return wrapper

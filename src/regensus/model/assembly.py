@@ -39,6 +39,7 @@ import numpy as np
 
 from regensus import checks
 from regensus.errors import InputError, ParameterError
+from regensus.model.conditioning import check_conditioning
 from regensus.parameters import HarvesterParameters, ParameterSet, VehicleParameters
 
 __all__ = [
@@ -438,6 +439,12 @@ def build_model(name: str, parameters: ParameterSet | None = None) -> Suspension
         the mass and 1/2 the pitch inertia on a front and a rear corner at the COG's
         distances (the lateral COG position plays no part); full: heave, pitch and roll of
         the whole body on four corners.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name, or parameters that make the model ill-conditioned (see
+        :func:`regensus.model.conditioning.check_conditioning`).
     """
     key = checks.one_of("model", name, MODEL_NAMES, ParameterError, case_sensitive=False)
     params = parameters if parameters is not None else ParameterSet()
@@ -451,4 +458,6 @@ def build_model(name: str, parameters: ParameterSet | None = None) -> Suspension
     else:
         body = ("heave", "pitch", "roll")
         mass, pitch, roll = vehicle.body_mass_kg, vehicle.pitch_inertia_kg_m2, vehicle.roll_inertia_kg_m2
-    return SuspensionModel(key, params, body, _corners_for(key, vehicle), mass, pitch, roll)
+    model = SuspensionModel(key, params, body, _corners_for(key, vehicle), mass, pitch, roll)
+    check_conditioning(model)
+    return model

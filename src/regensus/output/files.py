@@ -10,6 +10,7 @@ import io
 import json
 import math
 import os
+import re
 import tempfile
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -31,7 +32,84 @@ __all__ = [
     "write_json",
     "save_figure",
     "to_jsonable",
+    "check_result",
+    "is_non_negative_quantity",
 ]
+
+#: Names of results that cannot be negative: a power (unit W, or W/m^2 for a power
+#: transmissibility), a variance or an RMS value.
+_NON_NEGATIVE_NAME = re.compile(r"(power|variance|rms)|_w$|_w_per_m2$")
+
+
+def is_non_negative_quantity(name: str) -> bool:
+    """True when the result called `name` is a power, a variance or an RMS (never negative).
+
+    Parameters
+    ----------
+    name : str
+        A JSON key or CSV column name ("total_power_w", "ci_low_w", "frequency_hz").
+
+    Returns
+    -------
+    bool
+        True for names containing ``power``, ``variance`` or ``rms``, or ending in ``_w``
+        or ``_w_per_m2`` (the unit W).
+    """
+    return bool(_NON_NEGATIVE_NAME.search(name.lower()))
+
+
+def check_result(data, label: str = "result") -> None:
+    """Refuse a result holding NaN, an infinity, or a negative power, variance or RMS.
+
+    Used before anything is printed (``regensus ... --json`` and text) and by
+    :func:`write_json` and :func:`write_csv`, so no such number ever reaches the user.
+
+    Parameters
+    ----------
+    data : object
+        Mappings, lists, tuples, numpy arrays and scalars, nested (as :func:`to_jsonable`);
+        a number is checked as non-negative when its nearest key names a power, a variance
+        or an RMS (:func:`is_non_negative_quantity`).
+    label : str, optional
+        What the result is, the start of the ``NAME`` in the message; default ``"result"``.
+
+    Raises
+    ------
+    InputError
+        One line, ``result realizations[2].total_power_w = nan: must be a finite number
+        (...)``, for the first offending number.
+    """
+    _check_value(data, label, False)
+
+
+def _check_value(value, where: str, non_negative: bool) -> None:
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            _check_value(item, f"{where}.{key}", is_non_negative_quantity(str(key)) or non_negative)
+    elif isinstance(value, (list, tuple, np.ndarray)):
+        if isinstance(value, np.ndarray) and value.dtype.kind in "fc":
+            _check_array(value, where, non_negative)
+            return
+        if isinstance(value, np.ndarray) and value.dtype.kind in "iubUS":
+            return  # integers, booleans and text are always finite
+        for index, item in enumerate(value):
+            _check_value(item, f"{where}[{index}]", non_negative)
+    elif isinstance(value, (float, np.floating, complex, np.complexfloating)):
+        _check_array(np.asarray(value), where, non_negative)
+
+
+def _check_array(array: np.ndarray, where: str, non_negative: bool) -> None:
+    bad = ~np.isfinite(array)
+    rule = ("must be a finite number (the inputs are outside what the model can compute: "
+            "make the largest ones smaller)")
+    if not bad.any() and non_negative and array.dtype.kind == "f":
+        bad = array < 0
+        rule = ("must be >= 0 (a power, a variance or an RMS value; a negative one means the "
+                "run cannot resolve it: run longer or with more realizations)")
+    if bad.any():
+        index = tuple(int(i) for i in np.argwhere(bad)[0])
+        suffix = "".join(f"[{i}]" for i in index)
+        raise checks.invalid(f"{where}{suffix}", array[index].item(), rule)
 
 
 def check_output_dir(path: str | Path) -> Path:
@@ -122,13 +200,17 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment:
     Raises
     ------
     InputError
-        If the columns differ in length.
+        If the columns differ in length, or a value is not finite or is a negative power,
+        variance or RMS (see :func:`check_result`); nothing is written then.
     """
     names = list(columns)
     arrays = [list(np.asarray(columns[name]).ravel()) for name in names]
     lengths = {len(a) for a in arrays}
     if len(lengths) > 1:
         raise checks.invalid(f"CSV {path}, column lengths", sorted(lengths), "must all be equal")
+    for name in names:
+        _check_value(np.asarray(columns[name]).ravel(), f"CSV {Path(path).name}, column {name}",
+                     is_non_negative_quantity(name))
     buffer = io.StringIO()
     if header_comment:
         for line in header_comment.splitlines():
@@ -201,7 +283,14 @@ def write_json(path: str | Path, data) -> Path:
     Returns
     -------
     Path
+
+    Raises
+    ------
+    InputError
+        If `data` holds a number that is not finite or a negative power, variance or RMS
+        (see :func:`check_result`); nothing is written then.
     """
+    check_result(data, f"JSON {Path(path).name}")
     return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
 
 

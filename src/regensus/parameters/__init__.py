@@ -22,6 +22,13 @@ from typing import Any, Mapping
 
 from regensus import checks
 from regensus.errors import DataFileError, ParameterError
+from regensus.parameters.ranges import (
+    DERIVED_RANGES,
+    VALID_RANGES,
+    ValidRange,
+    check_in_range,
+    valid_range,
+)
 from regensus.parameter_input import (
     ParameterSection,
     file_label,
@@ -42,6 +49,10 @@ __all__ = [
     "load_parameters",
     "parse_assignment",
     "split_dotted",
+    "ValidRange",
+    "VALID_RANGES",
+    "DERIVED_RANGES",
+    "valid_range",
 ]
 
 #: Value of ``loss_damping_n_s_per_m`` that selects Eq. (3)'s loss damping.
@@ -93,12 +104,7 @@ class VehicleParameters(ParameterSection):
     cog_to_left_track_m: float | None = None
 
     def __post_init__(self) -> None:
-        for key in ("body_mass_kg", "wheel_mass_kg", "tyre_stiffness_n_per_m",
-                    "suspension_stiffness_n_per_m", "wheelbase_m", "track_width_m",
-                    "pitch_inertia_kg_m2", "roll_inertia_kg_m2"):
-            checks.positive(f"vehicle.{key}", getattr(self, key), ParameterError)
-        for key in ("tyre_damping_n_s_per_m", "shock_damping_n_s_per_m"):
-            checks.non_negative(f"vehicle.{key}", getattr(self, key), ParameterError)
+        check_in_range("vehicle", self)
         for key, span, between in (("cog_to_front_axle_m", self.wheelbase_m, "axles"),
                                    ("cog_to_left_track_m", self.track_width_m, "tracks")):
             if getattr(self, key) is not None:
@@ -272,19 +278,18 @@ class HarvesterParameters(ParameterSection):
     generator_constant_v_s_per_rad: float = 0.018
 
     def __post_init__(self) -> None:
-        for key in ("top_plate_mass_kg", "planet_gear_mass_kg", "coil_resistance_ohm",
-                    "load_resistance_ohm", "coil_inductance_h", "gear_ratio",
-                    "arm_inertia_kg_m2", "carrier_inertia_kg_m2", "planet_inertia_kg_m2",
-                    "generator_inertia_kg_m2", "sun_inertia_kg_m2", "flywheel_inertia_kg_m2",
-                    "planet_radius_m", "equivalent_radius_m", "rotor_radius_m",
-                    "generator_constant_v_s_per_rad"):
-            checks.positive(f"harvester.{key}", getattr(self, key), ParameterError)
-        for key in ("efficiency_top_plate", "efficiency_planetary", "efficiency_generator"):
-            checks.in_interval(f"harvester.{key}", getattr(self, key), 0.0, 1.0, closed="right",
-                               error=ParameterError, why="an efficiency")
-        if self.loss_damping_n_s_per_m != EQ3_LOSS_DAMPING:
-            checks.non_negative("harvester.loss_damping_n_s_per_m", self.loss_damping_n_s_per_m,
-                                ParameterError)
+        eq3 = self.loss_damping_n_s_per_m == EQ3_LOSS_DAMPING
+        for dotted, limits in VALID_RANGES.items():
+            section, _, key = dotted.partition(".")
+            if section == "harvester" and not (eq3 and key == "loss_damping_n_s_per_m"):
+                limits.check(dotted, getattr(self, key))
+        # Derived values, once the primaries are known to be in range (no overflow): Eq. (3)'s
+        # c_L only when it is the one used.
+        derived = self.derived()
+        for dotted, limits in DERIVED_RANGES.items():
+            key = dotted.partition(".")[2]
+            if key != "eq3_loss_damping_n_s_per_m" or eq3:
+                limits.check(dotted, getattr(derived, key))
 
     @classmethod
     def preset(cls, name: str = "arm-teeth") -> "HarvesterParameters":
