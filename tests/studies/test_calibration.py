@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from regensus.errors import InputError
 from regensus.model.assembly import build_model
@@ -138,3 +140,16 @@ def test_an_unreachable_target_reports_the_real_range():
 def test_search_settings_are_checked(kwargs, match):
     with pytest.raises(InputError, match=match):
         calibrate_peak(8.6, **kwargs)
+
+
+@settings(max_examples=6, deadline=None)
+@given(position=st.floats(min_value=-0.98, max_value=0.98),
+       parameter=st.sampled_from(["vehicle.suspension_stiffness_n_per_m", "harvester.gear_ratio"]))
+def test_property_the_peak_a_value_gives_is_solved_back_to_that_value(position, parameter):
+    # Any value inside the searched range (position -1..1 spans value / 100 .. value * 100).
+    value = BASE.get(parameter) * 100.0 ** position
+    target = main_peak_hz("quarter", with_value(parameter, value))
+    assume(0.0 < target < 24.5)
+    result = calibrate_peak(target, parameter=parameter)
+    assert any(abs(math.log(s / value)) < 0.02 for s in result.solutions), (value, result.solutions)
+    assert fine_peak_hz("quarter", result.parameters) == pytest.approx(target, abs=1e-3)
