@@ -234,7 +234,7 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
         return checks.invalid(f"cycle file {where}, {place}", value, rule.replace("\n", " "),
                               DataFileError)
 
-    reader = csv.reader(_read_text(path, fail).splitlines(keepends=True))
+    reader = _CsvRows(_read_text(path, fail), fail)
     header, header_line = _header_row(reader, fail)
     time_index, speed_index, speed_column = _sample_columns(header, header_line, fail)
     to_m_per_s = 1.0 / KM_PER_H_PER_M_PER_S if speed_column == "speed_km_per_h" else 1.0
@@ -271,6 +271,32 @@ def _too_fast_rule(column: str) -> str:
                 f"({MAX_SPEED_M_PER_S:g} m/s)")
     return (f"must be at most {MAX_SPEED_M_PER_S:g} ({MAX_SPEED_M_PER_S * KM_PER_H_PER_M_PER_S:g} "
             "km/h; for speeds in km/h name the column speed_km_per_h)")
+
+
+class _CsvRows:
+    """The rows of CSV text; a :class:`csv.Error` (a field over the size limit, a stray
+    quote) is raised as the file's one-line error naming the line and its start."""
+
+    def __init__(self, text: str, fail):
+        self._lines = text.splitlines(keepends=True)
+        self._reader = csv.reader(self._lines)
+        self._fail = fail
+
+    @property
+    def line_num(self) -> int:
+        return self._reader.line_num
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> list[str]:
+        try:
+            return next(self._reader)
+        except csv.Error as exc:
+            line = max(self._reader.line_num, 1)
+            start = self._lines[line - 1][:20] if line <= len(self._lines) else ""
+            raise self._fail(f"line {line}, text", start.rstrip("\r\n") + "...",
+                             f"must be valid CSV ({exc})") from None
 
 
 def _read_text(path: Path, fail) -> str:
