@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import math
+import sys
 import tomllib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -31,6 +33,8 @@ __all__ = [
     "unknown_name",
     "unknown_parameter",
 ]
+
+_LARGEST_FLOAT = sys.float_info.max
 
 #: How an assignment is written, shown when one is malformed.
 ASSIGNMENT_FORM = "must be written section.key=value, e.g. harvester.load_resistance_ohm=20"
@@ -95,7 +99,8 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
     ------
     DataFileError
         ``vehicle file = 'v.toml': must exist`` and the like: missing, a directory, not
-        UTF-8, not valid TOML or unreadable.
+        UTF-8, not valid TOML (nested too deeply, an integer of too many digits) or
+        unreadable.
     """
     name = f"{kind} file"
     path = Path(path)
@@ -109,6 +114,13 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
         raise invalid_file(name, path, "must be a TOML file (it is a directory)") from None
     except tomllib.TOMLDecodeError as exc:
         raise invalid_file(name, path, f"must be valid TOML ({exc})") from None
+    except RecursionError:
+        raise invalid_file(name, path, "must be valid TOML (arrays or tables nested too "
+                           "deeply to read)") from None
+    except ValueError:
+        # tomllib lets through Python's limit on the digits of an integer's text.
+        raise invalid_file(name, path, "must be valid TOML with integers of at most "
+                           f"{sys.get_int_max_str_digits()} digits") from None
     except OSError as exc:
         raise invalid_file(name, path, f"must be readable ({exc.strerror})") from None
 
@@ -174,6 +186,9 @@ def _as_float(name: str, value: Any) -> float:
             value = float(value)
         except ValueError:
             raise checks.invalid(name, value, "must be a number", ParameterError) from None
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _LARGEST_FLOAT:
+        # A TOML integer beyond float range: inf, as the same digits typed to --set give.
+        value = math.inf if value > 0 else -math.inf
     return checks.real(name, value, ParameterError)
 
 
