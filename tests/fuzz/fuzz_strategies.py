@@ -64,6 +64,7 @@ def _toml_number(x: float) -> str:
 _toml_value = st.one_of(
     number.map(_toml_number),
     st.integers(-2**70, 2**70).map(str),
+    st.sampled_from(["9" * 400, "-" + "9" * 400, "[" * 1200 + "]" * 1200]),
     number_text.map(json.dumps),
     st.sampled_from(["true", "false", "1979-05-27", "07:32:00", "1979-05-27T07:32:00Z",
                      "[]", "[1, 2]", '["a"]', "{}", "{ x = 1 }", "'eq3'", '"EQ3"']),
@@ -164,7 +165,8 @@ def plausible_cycle_csv_bytes(draw) -> bytes:
     columns, quoted cells, blank lines, a byte-order mark, CRLF) whose values roam: a
     duration from seconds to years, speeds from a crawl to wrong units (1e5 km/h, 1e300)."""
     count = draw(st.integers(2, 12))
-    scale = draw(st.sampled_from([1.0, 1.0, 1.0, 10.0, 1e3, 1e6, 1e8]))
+    # 1 and 10: runs of seconds to minutes; 1e6 and 1e8: beyond the sample limit, refused.
+    scale = draw(st.sampled_from([1.0, 1.0, 1.0, 10.0, 1e6, 1e8]))
     steps = draw(st.lists(st.floats(0.1, 5.0), min_size=count - 1, max_size=count - 1))
     times = [draw(st.floats(0, 10))]
     for step in steps:
