@@ -18,6 +18,12 @@ from regensus.errors import ParameterError
 from regensus.model.assembly import MODEL_NAMES, build_model
 from regensus.parameters import ParameterSet
 
+try:  # the assembly check of issue 9, item 1
+    import regensus.model.conditioning  # noqa: F401
+    HAS_CONDITIONING_CHECK = True
+except ImportError:
+    HAS_CONDITIONING_CHECK = False
+
 
 def _symmetric(matrix: np.ndarray) -> bool:
     return np.allclose(matrix, matrix.T, rtol=0.0, atol=1e-12 * np.max(np.abs(matrix)))
@@ -81,38 +87,29 @@ def check_refused_or_stable(data: dict) -> None:
 
 @pytest.mark.skipif(not official_ranges(), reason="the package has no table of valid ranges")
 @examples(2.5)
-@given(values_in_official_ranges())
+@given(values_in_official_ranges(with_zero=HAS_CONDITIONING_CHECK))
 def test_anything_in_the_valid_ranges_is_refused_in_one_line_or_gives_stable_models(data):
     """Across the whole documented valid range (not only near the paper's values).
 
     About half of the draws are refused (mostly an equivalent mass out of its derived
-    range); the rest must be stable. Dampings are drawn > 0 here: see the next test.
+    range); the rest must be stable. Dampings are drawn exactly 0 too once assembly
+    refuses undamped models (see the next test).
     """
     check_refused_or_stable(data)
 
 
-#: Found by the test above when dampings may be 0: every value in its valid range, yet no
-#: mechanical damping at all (tyre, shock, loss 0) and a generator so weak (k_e 3.4e-4 V s/rad)
-#: that its electrical damping is ~4e-7 N s/m: the slowest modes decay at rounding level
-#: (the full model's eigenvalue 7e-15 +- 8.62j), so "stable" cannot be told from "not".
+#: Found by the test above when dampings may be 0 (before assembly refused undamped models,
+#: issue 9 item 1): every value in its valid range, yet no mechanical damping at all (tyre,
+#: shock, loss 0) and a generator so weak that its electrical damping is ~5e-17 N s/m: the
+#: modes decay at rounding level, so "stable" cannot be told from "not". Kept as a regression.
 UNDAMPED_IN_RANGE = {
-    "vehicle": {"body_mass_kg": 1.0, "pitch_inertia_kg_m2": 1.0, "roll_inertia_kg_m2": 1.0,
-                "shock_damping_n_s_per_m": 0.0, "suspension_stiffness_n_per_m": 20.085536923187668,
-                "track_width_m": 1.0, "tyre_damping_n_s_per_m": 0.0,
-                "tyre_stiffness_n_per_m": 148.4131591025766, "wheel_mass_kg": 1.0, "wheelbase_m": 1.0},
-    "harvester": {"arm_inertia_kg_m2": 1.0, "carrier_inertia_kg_m2": 1.0, "coil_inductance_h": 1.0,
-                  "coil_resistance_ohm": 1.0, "efficiency_generator": 1.0,
-                  "efficiency_planetary": 1.0, "efficiency_top_plate": 1.0,
-                  "equivalent_radius_m": 1.0, "flywheel_inertia_kg_m2": 1.0,
-                  "gear_ratio": 2.718281828459045,
-                  "generator_constant_v_s_per_rad": 0.00033546262790251185,
-                  "generator_inertia_kg_m2": 54.598150033144236, "load_resistance_ohm": 1.0,
-                  "loss_damping_n_s_per_m": 0.0, "planet_gear_mass_kg": 1.0,
-                  "planet_inertia_kg_m2": 1.0, "planet_radius_m": 1.0, "rotor_radius_m": 1.0,
-                  "sun_inertia_kg_m2": 1.0, "top_plate_mass_kg": 1.0},
+    "vehicle": {"tyre_damping_n_s_per_m": 0.0, "shock_damping_n_s_per_m": 0.0},
+    "harvester": {"loss_damping_n_s_per_m": 0.0, "generator_constant_v_s_per_rad": 1e-5,
+                  "coil_resistance_ohm": 1e6, "load_resistance_ohm": 1e6,
+                  "coil_inductance_h": 1e-3},
 }
 
 
-@pytest.mark.skipif(not official_ranges(), reason="the package has no table of valid ranges")
+@pytest.mark.skipif(not HAS_CONDITIONING_CHECK, reason="the package does not check models at assembly")
 def test_no_damping_anywhere_is_refused_or_stable():
     check_refused_or_stable(UNDAMPED_IN_RANGE)

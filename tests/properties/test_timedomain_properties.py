@@ -18,10 +18,11 @@ import math
 import numpy as np
 import pytest
 import scipy.fft
-from hypothesis import assume, given, strategies as st
+from hypothesis import assume, example, given, strategies as st
 
 from parameter_space import examples, parameter_sets, slowest_decay_rate
 from regensus.excitation.iso8608 import RoadSpectrum
+from regensus.parameters import ParameterSet, VehicleParameters
 from regensus.excitation.profiles import RoadProfile, generate_road
 from regensus.excitation.sine_road import SineRoad
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
@@ -99,8 +100,9 @@ def test_run_started_on_the_harmonic_steady_state_stays_on_it(params, name, freq
     omega = 2 * np.pi * frequency_hz
     Q, I = response.displacement[0], response.current_a[0]
     phasor = sampled * np.concatenate([Q, 1j * omega * Q, I])
-    run = TimeDomainSimulator(model, step).run(wheel_inputs(model, road, speed, t), x0=phasor.real,
-                                               keep_series=False)
+    # reduce=False: the exact path; the default reduction is compared with it below.
+    run = TimeDomainSimulator(model, step, reduce=False).run(
+        wheel_inputs(model, road, speed, t), x0=phasor.real, keep_series=False)
     p_time = np.array([run.mean_power_per_rsa_w[c] for c in model.corner_names])
     p_freq = response.mean_harvested_power_w[0] * sampled ** 2
     # What is left: the input's harmonics at (kN +- 1) f and the small transient they start,
@@ -205,3 +207,39 @@ def test_expected_power_equals_the_simulated_mean_over_one_road_period(params, n
     assert abs(run.mean_total_power_w / expected.total_w - 1) < 1e-2
     for corner, value in expected.per_rsa_w.items():
         assert abs(run.mean_power_per_rsa_w[corner] / value - 1) < 1e-2, corner
+
+
+#: Found by the steady-state property above (HYPOTHESIS_PROFILE=thorough) with the default
+#: reduction: the paper's vehicle with the COG shifted to the right (the paper's position
+#: "a"), whose full model on a one-track road the simulator reduces to the states the
+#: shared inputs reach. The reduced run's per-RSA powers are off by ~1e-7 to 2e-6 from rest on
+#: a random road, up to 1.4e-4 in a 0.37 Hz sine steady state, and its energy account
+#: closes only to ~1e-8 (1e-12 without the reduction).
+COG_RIGHT = ParameterSet(VehicleParameters().with_cog("a"))
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "bug in solvers/lti/reduce.reachable_basis (reported, not fixed here): its invariance "
+    "check allows rtol * ||A|| = 7e-2, ||A|| ~7e5 being set by the electrical pole, so for the "
+    "COG 'a' full model it keeps 14 of 18 states with a residual ||A U - U U^T A U|| of 8e-3 "
+    "(6e-3 in the mechanical rows): the reduced run differs from the full one by 1e-7, not "
+    "by rounding"))
+@examples(0.125)
+@given(parameter_sets(), speeds, seeds)
+@example(COG_RIGHT, 20.0, 5)
+def test_reduced_simulation_equals_the_full_one(params, speed, seed):
+    """The simulator's reduction (left = right on a one-track road) changes nothing but cost.
+
+    Its docstring promises agreement "to rounding"; 1e-9 relative is far above rounding
+    (the unreduced account closes to 1e-12) and far below the differences seen.
+    """
+    model = build_model("full", params)
+    road, step = short_drive(model, seed, speed, duration_s=5.0)
+    reduced = TimeDomainSimulator(model, step).run_drive(road, speed, 5.0)
+    exact = TimeDomainSimulator(model, step, reduce=False).run_drive(road, speed, 5.0)
+    for corner, power in exact.mean_power_per_rsa_w.items():
+        assert abs(reduced.mean_power_per_rsa_w[corner] / power - 1) < 1e-9, corner
+    assert reduced.energy.relative_imbalance < 1e-9
+    scale = abs(exact.energy.road_work_j)
+    for field in ENERGY_FIELDS:
+        assert abs(getattr(reduced.energy, field) - getattr(exact.energy, field)) <= 1e-9 * scale, field
