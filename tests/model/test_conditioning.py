@@ -59,3 +59,21 @@ def test_in_range_values_that_spread_the_frequencies_too_far_are_refused_at_asse
     assert f"within a factor {MAX_FREQUENCY_SPREAD:.0e} of each other" in text
     assert "roll, to" in text
 
+
+
+def test_a_model_with_no_damping_anywhere_is_refused_naming_the_dampings():
+    # Each value in range: no tyre, shock or loss damping and a generator constant so small
+    # that the circuit's damping (kappa^2 / (R + R_e) ~ 1e-10 N s/m) is numerically none.
+    params = ParameterSet().updated({
+        "vehicle": {"tyre_damping_n_s_per_m": 0.0, "shock_damping_n_s_per_m": 0.0},
+        "harvester": {"loss_damping_n_s_per_m": 0.0, "generator_constant_v_s_per_rad": 1e-5}})
+    with pytest.raises(ParameterError) as caught:
+        build_model("quarter", params)
+    text = str(caught.value)
+    assert "\n" not in text
+    assert text.startswith("(vehicle.tyre_damping_n_s_per_m, vehicle.shock_damping_n_s_per_m, "
+                           "harvester.loss_damping_n_s_per_m, derived.electrical_damping_n_s_per_m)"
+                           " = (0.0, 0.0, 0.0, ")
+    assert "must damp every mode of the quarter model" in text
+    # A little tyre damping is enough: every mode then decays.
+    build_model("quarter", params.updated({"vehicle": {"tyre_damping_n_s_per_m": 1.0}}))

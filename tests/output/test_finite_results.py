@@ -17,7 +17,8 @@ from regensus.output.files import check_result, is_non_negative_quantity, write_
     ("total_power_w", True), ("per_rsa_power_w", True), ("ci_low_w", True),
     ("total_w_per_m2", True), ("stroke_variance_m2", True), ("stroke_rms_m", True),
     ("frequency_hz", False), ("stroke_m", False), ("energy_relative_imbalance", False),
-    ("seed", False), ("speed_m_per_s", False),
+    ("seed", False), ("speed_m_per_s", False), ("quadratic_forms", False),
+    ("power_std_w", True), ("terms", False),
 ])
 def test_which_names_are_non_negative_quantities(name, expected):
     assert is_non_negative_quantity(name) is expected
@@ -96,3 +97,15 @@ def test_an_overflowing_result_is_refused_not_printed(capsys, extra):
                           "--method", "frequency", "--amplitude", "1e300", *extra)
     # Either the amplitude's own bound or the finite-result guard; never a printed nan.
     assert "amplitude" in err or err.startswith("regensus: error: result.quarter.")
+
+
+def test_a_text_result_printing_nan_is_refused(capsys):
+    from regensus.cli.common import Context
+
+    context = Context(None, None, (), False, None)
+    with pytest.raises(InputError, match=r"^result = 'quarter nan W': must print only finite numbers"):
+        context.emit({"model": "quarter"}, "speeds\nquarter   nan W")
+    with pytest.raises(InputError, match=r"^result = '-inf': must print only finite"):
+        context.emit({}, "-inf")
+    context.emit({"note": "information"}, "infinitely informative, 1e+300 W")  # words pass
+    assert capsys.readouterr().out == "infinitely informative, 1e+300 W\n"

@@ -38,7 +38,7 @@ __all__ = [
 
 #: Names of results that cannot be negative: a power (unit W, or W/m^2 for a power
 #: transmissibility), a variance or an RMS value.
-_NON_NEGATIVE_NAME = re.compile(r"(power|variance|rms)|_w$|_w_per_m2$")
+_NON_NEGATIVE_NAME = re.compile(r"power|(^|_)(variance|rms|std)(_|$)|_w$|_w_per_m2$")
 
 
 def is_non_negative_quantity(name: str) -> bool:
@@ -52,8 +52,8 @@ def is_non_negative_quantity(name: str) -> bool:
     Returns
     -------
     bool
-        True for names containing ``power``, ``variance`` or ``rms``, or ending in ``_w``
-        or ``_w_per_m2`` (the unit W).
+        True for names containing ``power``, or the word ``variance``, ``rms`` or ``std``
+        (between underscores), or ending in ``_w`` or ``_w_per_m2`` (the unit W).
     """
     return bool(_NON_NEGATIVE_NAME.search(name.lower()))
 
