@@ -130,3 +130,16 @@ def test_eq3_loss_damping_is_checked_only_when_selected():
     assert HarvesterParameters().with_values(**small).derived().eq3_loss_damping_n_s_per_m > 1e6
     with pytest.raises(ParameterError, match=r"^derived\.eq3_loss_damping_n_s_per_m = "):
         HarvesterParameters().with_values(loss_damping_n_s_per_m="eq3", **small)
+
+
+def test_the_docs_tables_list_every_range_with_its_reason():
+    from pathlib import Path
+
+    docs = (Path(__file__).parents[2] / "docs" / "model.md").read_text(encoding="utf-8")
+    rows = [line for line in docs.splitlines() if line.startswith("| `")]
+    for dotted, limits in (*VALID_RANGES.items(), *DERIVED_RANGES.items()):
+        opening = "(" if limits.low_open else "["
+        start = f"| `{dotted}` | {opening}{limits.low:g}, {limits.high:g}] | {limits.unit or '-'} | "
+        found = [row for row in rows if row.startswith(start)]
+        assert len(found) == 1, dotted
+        assert found[0].endswith(f" | {limits.reason} |"), found[0]
