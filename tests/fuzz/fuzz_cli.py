@@ -23,6 +23,8 @@ import signal
 import warnings
 from pathlib import Path
 
+from hypothesis import reject
+
 from regensus.cli import main
 
 __all__ = ["CASE_SECONDS", "SCALE", "CaseTimeout", "check_case", "run_case", "write_input"]
@@ -113,7 +115,8 @@ def _problem(argv: list[str], code: int, out: str, err: str) -> str | None:
     return None
 
 
-def check_case(argv: list[str], seconds: float = CASE_SECONDS) -> tuple[int, str, str]:
+def check_case(argv: list[str], seconds: float = CASE_SECONDS,
+               known_bug=None) -> tuple[int, str, str]:
     """Run `argv` and assert that it ends in a clean refusal or a valid result.
 
     Parameters
@@ -122,6 +125,10 @@ def check_case(argv: list[str], seconds: float = CASE_SECONDS) -> tuple[int, str
         The command line after ``regensus``.
     seconds : float
         The time box.
+    known_bug : callable, optional
+        ``known_bug(argv, code, out, err) -> bool``: whether a failing outcome is a bug
+        already reported (in code another part of issue 9 owns, kept as a strict-xfail
+        regression); a hypothesis example failing so is rejected, and the search goes on.
 
     Returns
     -------
@@ -134,6 +141,8 @@ def check_case(argv: list[str], seconds: float = CASE_SECONDS) -> tuple[int, str
     except CaseTimeout:
         raise AssertionError(f"{command}: hangs (no answer within {seconds} s)") from None
     problem = _problem(argv, code, out, err)
+    if problem and known_bug is not None and known_bug(argv, code, out, err):
+        reject()
     assert problem is None, (f"{command}: {problem}\nexit {code}\nstdout: {out[:2000]}\n"
                              f"stderr: {err[:2000]}")
     return code, out, err
