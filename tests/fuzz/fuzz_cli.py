@@ -126,7 +126,8 @@ def check_case(argv: list[str], seconds: float = CASE_SECONDS,
     seconds : float
         The time box.
     known_bug : callable, optional
-        ``known_bug(argv, code, out, err) -> bool``: whether a failing outcome is a bug
+        ``known_bug(argv, code, out, err) -> bool`` (``code`` None and ``err`` the exception
+        ``"Type: message"`` when one escaped): whether a failing outcome is a bug
         already reported (in code another part of issue 9 owns, kept as a strict-xfail
         regression); a hypothesis example failing so is rejected, and the search goes on.
 
@@ -140,6 +141,10 @@ def check_case(argv: list[str], seconds: float = CASE_SECONDS,
         code, out, err = run_case(argv, seconds)
     except CaseTimeout:
         raise AssertionError(f"{command}: hangs (no answer within {seconds} s)") from None
+    except Exception as exc:  # a traceback for a user: shown by pytest, unless known
+        if known_bug is not None and known_bug(argv, None, "", f"{type(exc).__name__}: {exc}"):
+            reject()
+        raise
     problem = _problem(argv, code, out, err)
     if problem and known_bug is not None and known_bug(argv, code, out, err):
         reject()
