@@ -6,13 +6,13 @@ value (Tables 1 and 2), every efficiency uniformly in [0.3, 1], and the centre o
 a number in the same factor-5 band or Eq. (3)'s value. Shrinking moves a value towards the
 paper's, so a failing example is reported as close to the baseline as hypothesis can get it.
 
-These are generous physical ranges of the project's own choosing; the CLI's refusal ranges
-(issue 9, item 1) are wider and are tested elsewhere.
+Each band is clipped to the parameter's official valid range
+(``regensus.parameters.ranges.VALID_RANGES``, issue 9 item 1) when the package has one;
+:func:`values_in_official_ranges` draws anywhere in those (much wider) ranges.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -113,11 +113,6 @@ def parameter_sets(draw, centred: bool = False) -> ParameterSet:
 def slowest_decay_rate(model) -> float:
     """Smallest |Re(eigenvalue)| of the model's state matrix [1/s]."""
     return float(np.min(np.abs(np.linalg.eigvals(model.state_space.A).real)))
-
-
-def replace(params: ParameterSet, **vehicle_values) -> ParameterSet:
-    """Copy of `params` with some vehicle values changed."""
-    return ParameterSet(dataclasses.replace(params.vehicle, **vehicle_values), params.harvester)
 
 
 def official_ranges() -> dict:

@@ -27,6 +27,9 @@ from regensus.solvers.stochastic import expected_power
 FREQUENCIES_HZ = np.geomspace(0.05, 200.0, 120)
 INTEGRATION_POINTS = 801
 models_names = st.sampled_from(MODEL_NAMES)
+# Road amplitudes [m]: from 1 um (not subnormal: relative checks need full precision) to 1 m.
+amplitudes_m = st.complex_numbers(min_magnitude=1e-6, max_magnitude=1.0, allow_nan=False,
+                                  allow_infinity=False)
 speeds = st.floats(2.0, 40.0)
 road_classes = st.sampled_from("ABCDE")
 
@@ -66,7 +69,7 @@ def test_harvested_never_exceeds_road_input_for_any_wheel_inputs(params, name):
 
 @examples(2.5)
 @given(parameter_sets(), models_names,
-       st.lists(st.complex_numbers(max_magnitude=1.0, allow_nan=False, allow_infinity=False),
+       st.lists(amplitudes_m,
                 min_size=4, max_size=4))
 def test_power_balance_closes_and_harvest_is_at_most_the_input(params, name, amplitudes):
     model = build_model(name, params)
@@ -115,8 +118,8 @@ def test_expected_power_is_the_spectrum_weighted_harmonic_power_and_at_most_the_
 
 @examples(2.5)
 @given(parameter_sets(centred=True),
-       st.complex_numbers(max_magnitude=1.0, allow_nan=False, allow_infinity=False),
-       st.complex_numbers(max_magnitude=1.0, allow_nan=False, allow_infinity=False))
+       amplitudes_m,
+       amplitudes_m)
 def test_full_model_with_equal_tracks_is_two_half_models(params, front, rear):
     half = harmonic_response(build_model("half", params), FREQUENCIES_HZ, {"F": front, "R": rear})
     full = harmonic_response(build_model("full", params), FREQUENCIES_HZ,
