@@ -179,9 +179,9 @@ def test_loss_damping_non_negative():
 @pytest.mark.parametrize("key", EFFICIENCIES)
 def test_efficiencies(key):
     assert getattr(HarvesterParameters().with_values(**{key: 1.0}), key) == 1.0
-    assert getattr(HarvesterParameters().with_values(**{key: 1e-3}), key) == 1e-3
-    for value in (0.0, -0.1, 1.0000001, 92.0, math.nan, math.inf):
-        with pytest.raises(ParameterError, match=rf"harvester\.{key} = .*\(0, 1\]"):
+    assert getattr(HarvesterParameters().with_values(**{key: 0.01}), key) == 0.01
+    for value in (0.0, 1e-3, 7.7e-268, -0.1, 1.0000001, 92.0, math.nan, math.inf):
+        with pytest.raises(ParameterError, match=rf"harvester\.{key} = .*\[0\.01, 1\]"):
             HarvesterParameters().with_values(**{key: value})
 
 

@@ -22,10 +22,6 @@ COMMANDS = [["params", "--json"], ["freq", "--points", "7", "--json"],
             ["sine", "--method", "frequency", "--speeds", "3,20", "--json"],
             ["calibrate", "--target-peak-hz", "8", "--json"]]
 
-EFFICIENCIES = ("harvester.efficiency_top_plate", "harvester.efficiency_planetary",
-                "harvester.efficiency_generator")
-
-
 def _in_range(valid):
     if valid.low > 0:
         return st.floats(math.log10(valid.low), math.log10(valid.high)).map(lambda e: 10.0 ** e)
@@ -41,14 +37,7 @@ def assignments(draw) -> list[str]:
     return argv
 
 
-def tiny_efficiencies(argv, code, out, err) -> bool:
-    """Known bug (regressions/cases.json, efficiencies-1e-268): efficiencies whose product
-    underflows to 0 pass the ranges and divide by zero in HarvesterParameters.derived."""
-    values = [float(a.split("=")[1]) for a in argv if a.split("=")[0] in EFFICIENCIES]
-    return math.prod(values) < 1e-150 if values else False
-
-
 @settings(max_examples=EXAMPLES * SCALE, deadline=None)
 @given(command=st.sampled_from(COMMANDS), settings_=assignments())
 def test_valid_parameters_give_a_result(command, settings_):
-    check_case(command + settings_, known_bug=tiny_efficiencies)
+    check_case(command + settings_)

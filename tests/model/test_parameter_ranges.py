@@ -126,7 +126,8 @@ def test_derived_values_out_of_range_are_refused(values, derived):
 
 def test_eq3_loss_damping_is_checked_only_when_selected():
     # Tiny efficiencies make Eq. (3)'s c_L huge; harmless while Table 2's c_L is used.
-    small = {"efficiency_top_plate": 1e-5, "efficiency_planetary": 1e-5}
+    small = {"efficiency_top_plate": 0.01, "efficiency_planetary": 0.01,
+             "efficiency_generator": 0.01, "generator_constant_v_s_per_rad": 0.18}
     assert HarvesterParameters().with_values(**small).derived().eq3_loss_damping_n_s_per_m > 1e6
     with pytest.raises(ParameterError, match=r"^derived\.eq3_loss_damping_n_s_per_m = "):
         HarvesterParameters().with_values(loss_damping_n_s_per_m="eq3", **small)

@@ -19,6 +19,11 @@ from regensus.errors import ParameterError
 __all__ = ["ValidRange", "VALID_RANGES", "DERIVED_RANGES", "valid_range", "check_in_range"]
 
 
+# Below 1 % a stage passes on almost nothing; the bound also keeps the product of the three
+# efficiencies (Eq. (3)'s denominator) far from underflow.
+_EFFICIENCY = "an efficiency; below 1 % the stage passes on almost nothing"
+
+
 @dataclass(frozen=True)
 class ValidRange:
     """The valid values of one parameter: ``low <= value <= high`` (or ``low < value``).
@@ -97,9 +102,9 @@ VALID_RANGES: dict[str, ValidRange] = {
     "harvester.equivalent_radius_m": ValidRange(3e-4, 1.0, "m", "a 0.3 mm to a 1 m gear"),
     "harvester.rotor_radius_m": ValidRange(1e-4, 1.0, "m", "a 0.1 mm to a 1 m rotor"),
     "harvester.loss_damping_n_s_per_m": ValidRange(0.0, 1e6, "N s/m", "none to a truck's shock x 10"),
-    "harvester.efficiency_top_plate": ValidRange(0.0, 1.0, "", "an efficiency", low_open=True),
-    "harvester.efficiency_planetary": ValidRange(0.0, 1.0, "", "an efficiency", low_open=True),
-    "harvester.efficiency_generator": ValidRange(0.0, 1.0, "", "an efficiency", low_open=True),
+    "harvester.efficiency_top_plate": ValidRange(0.01, 1.0, "", _EFFICIENCY),
+    "harvester.efficiency_planetary": ValidRange(0.01, 1.0, "", _EFFICIENCY),
+    "harvester.efficiency_generator": ValidRange(0.01, 1.0, "", _EFFICIENCY),
     "harvester.generator_constant_v_s_per_rad": ValidRange(1e-5, 10.0, "V s/rad",
                                                            "a micro generator to a large motor"),
 }
