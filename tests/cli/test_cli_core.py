@@ -212,7 +212,7 @@ def bad_files(tmp_path):
 BAD_INPUTS = [
     (["freq", "--fmin", "5", "--fmax", "1"], "fmax = 1.0: must be > fmin = 5 Hz"),
     (["freq", "--fmin", "2", "--fmax", "2"], "fmax = 2.0: must be > fmin = 2 Hz"),
-    (["freq", "--fmin", "-1"], ">= 0"),
+    (["freq", "--fmin", "-1"], "[0, 1e+12] Hz"),
     (["freq", "--points", "0"], "points"),
     (["freq", "--points", "-5"], "points"),
     (["freq", "--fmax", "abc"], "--fmax"),
@@ -228,7 +228,7 @@ BAD_INPUTS = [
     (["freq", "--set", "vehicle.body_mass_kg=0"], "vehicle.body_mass_kg"),
     (["params", "--set", "vehicle.wheel_mass_kg=-40"], "vehicle.wheel_mass_kg"),
     (["calibrate", "--target-peak-hz", "8.6", "--set", "harvester.gear_ratio=0"], "harvester.gear_ratio"),
-    (["params", "--set", "harvester.efficiency_generator=1.5"], "(0, 1]"),
+    (["params", "--set", "harvester.efficiency_generator=1.5"], "[0.01, 1]"),
     (["freq", "--set", "vehicle.cog_to_front_axle_m=5"], "strictly between"),
     (["freq", "--vehicle", "BAD_TOML"], "must be valid TOML"),
     (["params", "--harvester", "BAD_TOML"], "must be valid TOML"),

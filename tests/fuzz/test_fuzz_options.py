@@ -68,30 +68,12 @@ CHEAP = {
 CHEAP_FIXED = {"sine": ["--method", "frequency"]}
 
 
-def _beyond(argv: list[str], names: tuple[str, ...], limit: float) -> bool:
-    """Whether an option in `names` has a number of magnitude beyond `limit`."""
-    for name, value in zip(argv, argv[1:]):
-        if name in names:
-            try:
-                if abs(float(value)) > limit:
-                    return True
-            except ValueError:
-                pass
-    return False
-
-
-def freq_huge_range(argv, code, out, err) -> bool:
-    """Known bug (regressions/cases.json, freq-fmax-1e200): a frequency range of 1e6 Hz
-    and more is not refused up front; the coarse-grid warning precedes the nan error."""
-    return argv[0] == "freq" and _beyond(argv, ("--fmin", "--fmax"), 1e6) and code != 0
-
-
 @pytest.mark.parametrize("command", sorted(CHEAP))
 @settings(max_examples=CHEAP_EXAMPLES * SCALE, deadline=None)
 @given(data=st.data())
 def test_cheap_commands_take_any_option_values(command, data):
     argv = [command, *CHEAP_FIXED.get(command, [])] + data.draw(_option_list(CHEAP[command]))
-    check_case(argv, known_bug=freq_huge_range)
+    check_case(argv)
 
 
 # For the expensive commands: values that are wrong for sure, by option.

@@ -251,8 +251,9 @@ def test_input_validation():
 @pytest.mark.parametrize("args,match", [
     ((5.0, 1.0, 10), r"^fmax = 1.0: must be > fmin = 5 Hz"),
     ((1.0, 1.0, 10), r"^fmax = 1.0: must be > fmin = 1 Hz"),
-    ((-1.0, 1.0, 10), r"^fmin = -1.0: must be a finite number >= 0 Hz"),
-    ((0.0, np.inf, 10), r"^fmax = inf: must be a finite number"),
+    ((-1.0, 1.0, 10), r"^fmin = -1.0: must lie in \[0, 1e\+12\] Hz"),
+    ((0.0, np.inf, 10), r"^fmax = inf: must lie in \[0, 1e\+12\] Hz"),
+    ((0.0, 1e200, 10), r"^fmax = 1e\+200: must lie in \[0, 1e\+12\] Hz \(far above the coil"),
     ((0.0, 1.0, 1), r"^points = 1: must be an integer from 2 to 10000000"),
     ((0.0, 1.0, 0), r"^points = 0: must be an integer"),
     ((0.0, 1.0, 2.5), r"^points = 2.5: must be an integer"),

@@ -42,6 +42,12 @@ __all__ = [
 #: Largest frequency grid accepted (memory grows with it).
 MAX_FREQUENCY_POINTS = 10_000_000
 
+#: Highest frequency accepted [Hz]. The models are rigid bodies on springs with a coil whose
+#: pole lies near 34 kHz for the paper's harvester; far above that the response is zero to
+#: rounding, and beyond about 1e150 Hz its squares overflow. A generous bound keeps every
+#: frequency a user may try for a curve's tail, and no overflow.
+MAX_FREQUENCY_HZ = 1e12
+
 _DEFAULT_WHEEL = {"quarter": "Q", "half": "F", "full": "FR"}
 
 
@@ -69,7 +75,8 @@ def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = 25.0, points: int = 25
     fmin_hz : float
         Lowest frequency [Hz], finite and >= 0; default 0.
     fmax_hz : float
-        Highest frequency [Hz], finite and > `fmin_hz`; default 25.
+        Highest frequency [Hz], > `fmin_hz` and at most :data:`MAX_FREQUENCY_HZ` (1e12 Hz);
+        default 25.
     points : int
         Number of frequencies, 2 to :data:`MAX_FREQUENCY_POINTS`; default 2501.
 
@@ -82,8 +89,9 @@ def frequency_grid(fmin_hz: float = 0.0, fmax_hz: float = 25.0, points: int = 25
     InputError
         If a bound or `points` breaks its rule.
     """
-    fmin = checks.non_negative("fmin", fmin_hz, unit="Hz")
-    fmax = checks.finite("fmax", fmax_hz)
+    fmin = checks.in_interval("fmin", fmin_hz, 0.0, MAX_FREQUENCY_HZ, unit="Hz")
+    fmax = checks.in_interval("fmax", fmax_hz, 0.0, MAX_FREQUENCY_HZ, unit="Hz",
+                              why="far above the coil's pole the response is zero to rounding")
     if fmin >= fmax:
         raise checks.invalid("fmax", fmax, f"must be > fmin = {fmin:g} Hz")
     n = checks.integer("points", points, minimum=2, maximum=MAX_FREQUENCY_POINTS)
