@@ -212,33 +212,31 @@ def test_expected_power_equals_the_simulated_mean_over_one_road_period(params, n
 #: Found by the steady-state property above (HYPOTHESIS_PROFILE=thorough) with the default
 #: reduction: the paper's vehicle with the COG shifted to the right (the paper's position
 #: "a"), whose full model on a one-track road the simulator reduces to the states the
-#: shared inputs reach. The reduced run's per-RSA powers are off by ~1e-7 to 2e-6 from rest on
+#: shared inputs reach. The reduced run's per-RSA powers were off by ~1e-7 to 2e-6 from rest on
 #: a random road, up to 1.4e-4 in a 0.37 Hz sine steady state, and its energy account
-#: closes only to ~1e-8 (1e-12 without the reduction).
+#: closed only to ~1e-8 (1e-12 without the reduction), until reachable_basis judged its
+#: invariance residual row by row.
 COG_RIGHT = ParameterSet(VehicleParameters().with_cog("a"))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug in solvers/lti/reduce.reachable_basis (reported, not fixed here): its invariance "
-    "check allows rtol * ||A|| = 7e-2, ||A|| ~7e5 being set by the electrical pole, so for the "
-    "COG 'a' full model it keeps 14 of 18 states with a residual ||A U - U U^T A U|| of 8e-3 "
-    "(6e-3 in the mechanical rows): the reduced run differs from the full one by 1e-7, not "
-    "by rounding"))
 @examples(0.125)
 @given(parameter_sets(), speeds, seeds)
 @example(COG_RIGHT, 20.0, 5)
 def test_reduced_simulation_equals_the_full_one(params, speed, seed):
     """The simulator's reduction (left = right on a one-track road) changes nothing but cost.
 
-    Its docstring promises agreement "to rounding"; 1e-9 relative is far above rounding
-    (the unreduced account closes to 1e-12) and far below the differences seen.
+    Its docstring promises agreement "to rounding"; 1e-9 of the run's total power (or road
+    work) is far above rounding (the unreduced account closes to 1e-12) and far below the
+    differences seen before the fix (1e-7 to 1.4e-4). Per corner the error is judged
+    against the total, the scale of the subspace's residual, not against a corner's share.
     """
     model = build_model("full", params)
     road, step = short_drive(model, seed, speed, duration_s=5.0)
     reduced = TimeDomainSimulator(model, step).run_drive(road, speed, 5.0)
     exact = TimeDomainSimulator(model, step, reduce=False).run_drive(road, speed, 5.0)
+    total = exact.mean_total_power_w
     for corner, power in exact.mean_power_per_rsa_w.items():
-        assert abs(reduced.mean_power_per_rsa_w[corner] / power - 1) < 1e-9, corner
+        assert abs(reduced.mean_power_per_rsa_w[corner] - power) < 1e-9 * total, corner
     assert reduced.energy.relative_imbalance < 1e-9
     scale = abs(exact.energy.road_work_j)
     for field in ENERGY_FIELDS:

@@ -32,7 +32,8 @@ def reachable_basis(A: Any, B: Any, rtol: float = 1e-7, cluster_rtol: float = 1e
         Input matrix.
     rtol : float, optional
         Relative coupling below which a direction counts as unreached, and relative
-        tolerance of the invariance check; default 1e-7.
+        tolerance of the invariance check (each row of ``A U - U U^T A U`` against that
+        row of ``A``); default 1e-7.
     cluster_rtol : float, optional
         Relative distance below which eigenvalues are taken together; default 1e-3.
 
@@ -77,10 +78,14 @@ def reachable_basis(A: Any, B: Any, rtol: float = 1e-7, cluster_rtol: float = 1e
     U = U_full[:, :r]
     # The subspace must be invariant and hold B, to the accuracy of the computed
     # eigenvectors (about eps ||A|| / gap for close mechanical modes next to a stiff pole).
+    # The residual is judged row by row against that row of A: a global norm is set by the
+    # electrical pole (~1e5 1/s) and would pass a residual that is large in the mechanical
+    # rows (~1e2 1/s), as it did for a sideways COG offset.
     Ar = U.T @ A @ U
     scale_a = max(np.linalg.norm(A), np.finfo(float).tiny)
+    row_scale = np.maximum(np.linalg.norm(A, axis=1), np.finfo(float).eps * scale_a)
     scale_b = max(np.linalg.norm(B), np.finfo(float).tiny)
-    if (np.linalg.norm(A @ U - U @ Ar) > rtol * scale_a
+    if (np.any(np.linalg.norm(A @ U - U @ Ar, axis=1) > rtol * row_scale)
             or np.linalg.norm(B - U @ (U.T @ B)) > rtol * scale_b):
         return None
     return U
