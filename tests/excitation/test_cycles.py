@@ -16,7 +16,7 @@ from regensus.errors import DataFileError, InputError
 
 KM_PER_MILE = 1.609344
 
-# Published statistics (MODEL-NOTES.md, "Driving cycles"): duration s, distance km,
+# Published statistics (UN ECE R83 for the NEDC, the EPA for HWFET, UDDS, FTP-75): duration s, distance km,
 # distance in miles (None where not published), mean speed km/h (stops included), max km/h.
 PUBLISHED = {
     "NEDC": (1180.0, 11.01, None, 33.6, 120.0),

@@ -3,7 +3,7 @@
 The reference values are computed here by independent code: adaptive quadrature over the
 *temporal* frequency f [Hz] (the module integrates over the spatial frequency n with
 Simpson's rule on a log grid), with the PSD, the wheel delays and the left-right coherency
-written out from their definitions (MODEL-NOTES.md, "ISO 8608 road profiles"):
+written out from their definitions (ISO 8608; Dodds and Robson 1973 for the coherency):
 
     E[P_i] = R_e int sum_jl H_ij(f) C_jl(n) conj(H_il(f)) e^{-i 2 pi f (d_j - d_l) / v} Gd(n) / v df,
 
