@@ -295,18 +295,23 @@ def common_options(func):
         and ``--out``.
     """
 
-    @click.option("--vehicle", "vehicle", type=click.Path(dir_okay=False), default=None,
+    # Taken as repeatable so that a second --vehicle, --harvester or --out is refused rather
+    # than silently replacing the first (click's default for a single-value option).
+    @click.option("--vehicle", "vehicle", type=click.Path(dir_okay=False), multiple=True,
                   help="TOML file with a [vehicle] section (default: the paper's Table 1).")
-    @click.option("--harvester", "harvester", type=click.Path(dir_okay=False), default=None,
+    @click.option("--harvester", "harvester", type=click.Path(dir_okay=False), multiple=True,
                   help="TOML file with a [harvester] section (default: the paper's Table 2).")
     @click.option("--set", "assignments", multiple=True, metavar="SECTION.KEY=VALUE",
                   help="Override one parameter, e.g. --set harvester.load_resistance_ohm=20 "
                        "(repeatable, applied after the files).")
     @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
-    @click.option("--out", "out", type=click.Path(), default=None,
+    @click.option("--out", "out", type=click.Path(), multiple=True,
                   help="Directory for CSV data and PNG plots (created if missing).")
     @functools.wraps(func)
     def wrapper(vehicle, harvester, assignments, as_json, out, **kwargs):
+        vehicle, harvester, out = (_at_most_once(option, values) for option, values in
+                                   (("--vehicle", vehicle), ("--harvester", harvester),
+                                    ("--out", out)))
         for option, value in (("--out", out), ("--vehicle", vehicle), ("--harvester", harvester)):
             if value is not None and not str(value).strip():
                 raise checks.invalid(option, value, "must be a non-empty path")
@@ -320,3 +325,10 @@ def common_options(func):
             return func(ctx, **kwargs)
 
     return wrapper
+
+
+def _at_most_once(option: str, values: tuple):
+    """The one value of an option that may be given once, or None when it is not given."""
+    if len(values) > 1:
+        raise checks.invalid(option, list(values), "must be given at most once")
+    return values[0] if values else None
