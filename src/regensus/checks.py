@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 from collections.abc import Iterable
 from typing import Any
 
@@ -45,7 +46,7 @@ def format_value(value: Any) -> str:
 
     Arrays and long sequences are shown by type and shape; other values by ``repr``, cut to
     60 characters. Floats use ``repr`` so the user sees exactly what was read (``nan``,
-    ``1e+300``).
+    ``1e+300``); a path (``os.PathLike``) is shown in full.
 
     Parameters
     ----------
@@ -60,6 +61,8 @@ def format_value(value: Any) -> str:
         return f"<{type(value).__name__} of shape {np.shape(value)}>"
     if isinstance(value, (float, np.floating)):
         return repr(float(value))
+    if isinstance(value, os.PathLike):
+        return repr(os.fspath(value))  # a path in full: the user needs all of it
     text = " ".join(repr(value).split())
     return text if len(text) <= _MAX_VALUE_CHARS else text[: _MAX_VALUE_CHARS - 3] + "..."
 

@@ -60,7 +60,7 @@ def file_label(kind: str, path: str | Path) -> str:
 def invalid_file(name: str, path: str | Path, rule: str, error=DataFileError):
     """``NAME = 'path': RULE`` for a file that cannot be used, the path shown in full.
 
-    :func:`regensus.checks.invalid` would shorten a long path; a user needs all of it.
+    :func:`regensus.checks.format_value` shows a path in full.
 
     Parameters
     ----------
@@ -78,7 +78,7 @@ def invalid_file(name: str, path: str | Path, rule: str, error=DataFileError):
     RegensusError
         For the caller to ``raise``.
     """
-    return error(f"{name} = {str(path)!r}: {rule}")
+    return checks.invalid(name, Path(path), rule, error)
 
 
 def read_toml(path: str | Path, kind: str) -> dict[str, Any]:

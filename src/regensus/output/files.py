@@ -147,8 +147,7 @@ def check_output_dir(path: str | Path) -> Path:
 
 
 def _bad_out(out: Path, rule: str) -> InputError:
-    # The path in full (checks.invalid would shorten a long one): the user needs all of it.
-    return InputError(f"--out = {str(out)!r}: {rule}")
+    return checks.invalid("--out", out, rule)  # a path is shown in full
 
 
 def prepare_output_dir(path: str | Path) -> Path:
