@@ -3,7 +3,7 @@
 A sample of user mistakes of every kind (``--set`` values and keys, preset-like choices,
 TOML files, cycle CSV files, ``--out``) is run through the CLI in-process; stderr must be
 exactly one line in the project's message style, the rule starting with "must", and the
-exit status that of an input error (1) or a usage error (2). Usage errors found while
+exit status 2 (a refusal of the request, whether click or regensus refuses it). Usage errors found while
 click parses the command line end with a pointer to ``--help``, which the pattern allows.
 Every case in the sample fits the pattern; none needed an exception.
 """
@@ -90,7 +90,7 @@ def files(tmp_path):
 @pytest.mark.parametrize("args", CASES, ids=[" ".join(a) for a in CASES])
 def test_user_error_is_one_line_in_the_message_style(capsys, files, args):
     code, out, err = run(capsys, *[a.format(tmp=files) for a in args])
-    assert code in (1, 2), (code, err)
+    assert code == 2, (code, err)
     lines = err.splitlines()
     assert len(lines) == 1, err
     assert STYLE.match(lines[0]), lines[0]

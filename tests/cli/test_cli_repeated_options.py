@@ -16,7 +16,7 @@ def test_repeated_option_is_refused_before_anything_is_done(tmp_path, capsys, co
     for value in values:
         argv += [option, str(tmp_path / value)]
     code, out, err = run(capsys, *argv)
-    assert code == 1
+    assert code == 2
     assert out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1

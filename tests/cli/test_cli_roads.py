@@ -308,7 +308,7 @@ def test_road_checks_every_option_without_realizations(capsys, args, contains):
     # The Monte Carlo options are checked even when only the expected value is asked for:
     # a typo is never silently ignored.
     code, _, _ = run(capsys, "road", "--model", "quarter", *args)
-    assert code == 1
+    assert code == 2
     assert_one_error_line(capsys, "road", "--model", "quarter", *args, contains=contains)
 
 

@@ -74,10 +74,10 @@ def test_usage_errors_exit_2_in_the_message_style(capsys, args, expected):
 
 
 @pytest.mark.parametrize("args,expected", VALUE_ERRORS, ids=[" ".join(a) for a, _ in VALUE_ERRORS])
-def test_value_errors_exit_1_in_the_message_style(capsys, tmp_path, args, expected):
+def test_value_errors_exit_2_in_the_message_style(capsys, tmp_path, args, expected):
     out_dir = tmp_path / "not-created"
     code, out, err = run(capsys, *[a.replace("{tmp}", str(out_dir)) for a in args])
-    assert code == 1
+    assert code == 2
     assert out == ""
     assert err == f"regensus: error: {expected}\n"
     assert STYLE.match(err.strip())

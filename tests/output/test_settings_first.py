@@ -64,7 +64,7 @@ def test_reproduce_passes_one_spec_down(tmp_path, monkeypatch):
 def test_cli_refuses_bad_settings_before_writing(tmp_path, capsys, args, message):
     out = tmp_path / "out"
     code, stdout, err = run(capsys, *args, "--out", str(out))
-    assert code == 1
+    assert code == 2
     assert stdout == ""
     assert len(err.splitlines()) == 1 and err.startswith(f"regensus: error: {message}")
     assert files_under(tmp_path) == []

@@ -48,8 +48,10 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        The exit status: 0 on success, 2 for a usage error (unknown command or option, a
-        value of the wrong type), 1 for any other bad input, 130 when interrupted.
+        The exit status: 0 on success; 2 for every refusal of the request (an unknown
+        command or option, a bad option value, parameter or file, a request too large); 1
+        for a run that failed after it started (a file it could not write, out of memory);
+        130 when interrupted.
     """
     try:
         result = cli.main(args=argv, prog_name="regensus", standalone_mode=False)
@@ -69,12 +71,15 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except RegensusError as exc:
         click.echo(f"regensus: error: {exc}", err=True)
-        return 1
+        # A RegensusError that is also an OSError is a write that failed once the run was
+        # under way (a full disk): the request was sound, the run failed. Any other is a
+        # refusal of the request, like a usage error.
+        return 1 if isinstance(exc, OSError) else 2
     except MemoryError:
         click.echo("regensus: error: out of memory: the run is too large for this machine "
                    "(fewer points, a shorter run or a coarser step)", err=True)
         return 1
     except click.ClickException as exc:
         click.echo(f"regensus: error: {exc.format_message()}", err=True)
-        return exc.exit_code or 1
+        return 2  # a refusal of the request, as every other
     return result if isinstance(result, int) else 0
