@@ -80,9 +80,9 @@ def test_freq_full_json(capsys):
     assert data["model"] == "full" and data["excited_wheel"] == "FR"
     f = np.array(data["frequency_hz"])
     assert f.size == 501 and f[0] == 0.0 and f[-1] == 25.0
-    assert set(data["power_w_per_m2"]) == {"FL", "FR", "RL", "RR"}
+    assert set(data["per_rsa_w_per_m2"]) == {"FL", "FR", "RL", "RR"}
     total = np.array(data["total_w_per_m2"])
-    np.testing.assert_allclose(sum(np.array(v) for v in data["power_w_per_m2"].values()), total,
+    np.testing.assert_allclose(sum(np.array(v) for v in data["per_rsa_w_per_m2"].values()), total,
                                rtol=1e-12)
     peaks = data["peaks"]
     assert len(peaks) >= 2
@@ -98,7 +98,7 @@ def test_freq_full_json(capsys):
 @pytest.mark.parametrize("model,names,wheel", [("quarter", {"Q"}, "Q"), ("half", {"F", "R"}, "F")])
 def test_freq_rsa_names(capsys, model, names, wheel):
     data = run_json(capsys, "freq", "--model", model, "--points", "101")
-    assert set(data["power_w_per_m2"]) == names
+    assert set(data["per_rsa_w_per_m2"]) == names
     assert data["excited_wheel"] == wheel
 
 
@@ -131,7 +131,7 @@ def test_freq_out_writes_csv_and_png(capsys, tmp_path):
     assert code == 0, err
     assert "wrote CSV and PNG files" in stdout
     columns = read_csv_columns(out / "freq_quarter.csv")
-    assert list(columns) == ["frequency_hz", "power_Q_w_per_m2", "total_w_per_m2"]
+    assert list(columns) == ["frequency_hz", "Q_w_per_m2", "total_w_per_m2"]
     assert len(columns["frequency_hz"]) == 101
     expected = power_transmissibility(build_model("quarter"), frequency_grid(0, 25, 101))
     np.testing.assert_allclose(columns["total_w_per_m2"], expected.total_w_per_m2, rtol=1e-15)
@@ -141,8 +141,8 @@ def test_freq_out_writes_csv_and_png(capsys, tmp_path):
     assert code == 0, err
     assert (out / "freq_full_cog_c.png").read_bytes()[:8] == PNG_MAGIC
     assert set(read_csv_columns(out / "freq_full_cog_c.csv")) == {
-        "frequency_hz", "power_FL_w_per_m2", "power_FR_w_per_m2", "power_RL_w_per_m2",
-        "power_RR_w_per_m2", "total_w_per_m2"}
+        "frequency_hz", "FL_w_per_m2", "FR_w_per_m2", "RL_w_per_m2",
+        "RR_w_per_m2", "total_w_per_m2"}
     # No temporary files left behind.
     assert not [p for p in out.iterdir() if p.name.startswith(".")]
 
@@ -289,3 +289,16 @@ def test_script_errors(args):
     lines = proc.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith("regensus: error:")
     assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("args", [("params",), ("freq", "--points", "101"),
+                                  ("freq", "--model", "all", "--points", "101"),
+                                  ("sine", "--speeds", "5", "--method", "frequency")])
+def test_every_json_object_has_its_warnings_list_and_text_runs_print_them_alike(capsys, args):
+    """One warning style: ``regensus: warning: ...`` on stderr without --json, and the same
+    lines (or an empty list) under ``warnings`` with it."""
+    data = run_json(capsys, *args)
+    assert isinstance(data["warnings"], list)
+    code, _, err = run(capsys, *args)
+    assert code == 0
+    assert err.splitlines() == [f"regensus: warning: {w}" for w in data["warnings"]]

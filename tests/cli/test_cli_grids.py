@@ -40,7 +40,7 @@ def test_freq_warns_when_the_grid_cannot_draw_the_curve(capsys):
     assert code == 0
     assert out.startswith("quarter  wheel Q excited; peaks (highest first): 8.600 Hz")
     (line,) = err.splitlines()
-    assert line.startswith("warning: quarter model (--fmin/--fmax/--points): a frequency spacing "
+    assert line.startswith("regensus: warning: quarter model (--fmin/--fmax/--points): a frequency spacing "
                            "of 6.25 Hz cannot represent the resonance at 1.328 Hz")
     needed = int(line.split("i.e. ")[1].split(" points")[0])
     code, out, err = run(capsys, "freq", "--model", "quarter", "--points", needed)
@@ -51,14 +51,14 @@ def test_freq_warns_once_for_all_models_and_asks_for_a_narrower_range(capsys):
     code, out, err = run(capsys, "freq", "--model", "all", "--fmax", "1e12", "--points", "11")
     assert code == 0
     (line,) = err.splitlines()
-    assert line.startswith("warning: quarter, half, full models")
+    assert line.startswith("regensus: warning: quarter, half, full models")
     assert "narrow it to at most" in line
 
 
 def test_freq_default_grid_says_nothing(capsys):
     data = run_json(capsys, "freq", "--model", "all")  # run_json checks stderr is empty
     assert data["full"]["peaks"][0]["frequency_hz"] == pytest.approx(8.606, abs=1e-3)
-    assert "warnings" not in data
+    assert data["warnings"] == []
     code, out, err = run(capsys, "freq", "--model", "all")
     assert code == 0 and err == ""
 

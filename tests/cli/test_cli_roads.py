@@ -70,7 +70,7 @@ def test_road_expected_json(capsys):
         entry = data[name]
         want = expected_power(build_model(name), spectrum, 20.0)
         assert entry["expected_total_power_w"] == pytest.approx(want.total_w, rel=1e-12)
-        assert entry["expected_power_per_rsa_w"] == pytest.approx(want.per_rsa_w, rel=1e-12)
+        assert entry["expected_per_rsa_power_w"] == pytest.approx(want.per_rsa_w, rel=1e-12)
         assert "mean_total_power_w" not in entry
     assert data["full"]["expected_total_power_w"] == pytest.approx(
         2 * data["half"]["expected_total_power_w"], rel=1e-12)
@@ -326,8 +326,9 @@ def test_road_json_numbers_unchanged(capsys):
     assert data == {
         "road_class": "B", "speed_m_per_s": 12.0, "tracks": 2,
         "quarter": {"expected_total_power_w": 0.04539424407742414,
-                    "expected_power_per_rsa_w": {"Q": 0.04539424407742414}, "vehicle_scale": 4,
+                    "expected_per_rsa_power_w": {"Q": 0.04539424407742414}, "vehicle_scale": 4,
                     "mean_total_power_w": 0.05590519326583587,
+                    "mean_per_rsa_power_w": {"Q": 0.05590519326583587},
                     "ci_low_w": 0.04380277495585054, "ci_high_w": 0.07135143006899877,
                     "confidence": 0.99,
                     "realizations_w": [0.056558722641218216, 0.05789032885075227,
@@ -347,13 +348,15 @@ def test_cycle_json_numbers_unchanged(capsys, cycle_csv):
         "distance_m": 172.0, "warnings": []}
     assert data["quarter"] == {
         "vehicle_scale": 4, "confidence": 0.99, "realizations": 3,
-        "mean_total_power_w": 0.02228228029366018, "ci_low_w": 0.016058061648498077,
+        "mean_total_power_w": 0.02228228029366018,
+        "mean_per_rsa_power_w": {"Q": 0.022282280293660178}, "ci_low_w": 0.016058061648498077,
         "ci_high_w": 0.030919050253594888,
         "realizations_w": [0.021765933058076874, 0.021347680580115182, 0.023733227242788483],
         "mean_moving_power_w": 0.024945394669339958, "ci_moving_low_w": 0.017960961854284144,
         "ci_moving_high_w": 0.03464584582148681,
         "realizations_moving_w": [0.02436374477764696, 0.02389783550302462, 0.026574603727348295],
         "expected_total_power_w": 0.022572206683405437,
+        "expected_per_rsa_power_w": {"Q": 0.022572206683405437},
         "expected_moving_power_w": 0.02528087148541409}
 
 

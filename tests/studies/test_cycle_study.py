@@ -155,6 +155,49 @@ def test_realization_reproduced_independently(stop_go, stop_go_csv, model_name, 
                                                                  rel=1e-9)
 
 
+@pytest.mark.parametrize("model_name", MODELS)
+def test_per_rsa_powers_sum_to_the_total_and_match_an_independent_run(stop_go, stop_go_csv,
+                                                                        model_name):
+    """Each RSA's mean and expected power: they sum to the model's total, and realization 0's
+    per-RSA energies are those of an independent run (the simulator's per-RSA means)."""
+    model = build_model(model_name)
+    for letter in ("A", "E"):
+        case = stop_go[(letter, "stopgo", model_name)]
+        assert tuple(case.mean_per_rsa_power_w) == model.corner_names
+        assert tuple(case.expected_per_rsa_power_w) == model.corner_names
+        assert all(p > 0 for p in case.mean_per_rsa_power_w.values())
+        assert sum(case.mean_per_rsa_power_w.values()) == pytest.approx(case.mean_total_power_w,
+                                                                        rel=1e-9)
+        assert sum(case.expected_per_rsa_power_w.values()) == pytest.approx(
+            case.expected_total_power_w, rel=1e-12)
+        d = case.to_dict()
+        assert d["mean_per_rsa_power_w"] == case.mean_per_rsa_power_w
+        assert d["expected_per_rsa_power_w"] == case.expected_per_rsa_power_w
+    a, e = stop_go[("A", "stopgo", model_name)], stop_go[("E", "stopgo", model_name)]
+    for c in model.corner_names:  # a class scales every RSA alike
+        assert e.mean_per_rsa_power_w[c] == pytest.approx(256 * a.mean_per_rsa_power_w[c], rel=1e-12)
+    # Front and rear RSAs differ (the rear wheel sees the front's road later, through the
+    # pitch): the split is not an even share of the total.
+    if model_name != "quarter":
+        front, rear = (a.mean_per_rsa_power_w[c] for c in model.corner_names[::len(model.corner_names) // 2])
+        assert front != pytest.approx(rear, rel=1e-6)
+
+
+def test_per_rsa_left_and_right_equal_on_one_track(stop_go):
+    """A symmetric vehicle on one track (left = right road): left and right RSAs harvest the
+    same, in every realization's mean and in the expected value."""
+    for letter in ("A", "E"):
+        full = stop_go[(letter, "stopgo", "full")]
+        half = stop_go[(letter, "stopgo", "half")]
+        for axle, single in (("F", "F"), ("R", "R")):
+            for powers, half_powers in ((full.mean_per_rsa_power_w, half.mean_per_rsa_power_w),
+                                        (full.expected_per_rsa_power_w, half.expected_per_rsa_power_w)):
+                left, right = powers[f"{axle}L"], powers[f"{axle}R"]
+                assert left == pytest.approx(right, rel=1e-9)
+                # ... and each is the half model's RSA of that axle (one track: full = 2 halves).
+                assert left == pytest.approx(half_powers[single], rel=1e-9)
+
+
 def test_no_energy_harvested_while_standing_still_at_the_start():
     # Only one stop, at the start: its energy is the total minus the moving-time energy.
     cycle = DrivingCycle("start_stop", [0.0, 3.0, 7.0, 30.0], [0.0, 0.0, 12.0, 12.0])

@@ -47,7 +47,7 @@ def test_road_study_two_tracks_band_and_step():
                                             7.282890745450517]
     assert (full.mean_total_power_w, full.ci_low_w, full.ci_high_w) == (
         8.229621048881269, 6.175337369799696, 10.967281389257352)
-    assert full.expected_power_per_rsa_w == {"FL": 2.0732310112011803, "FR": 2.0732310112011803,
+    assert full.expected_per_rsa_power_w == {"FL": 2.0732310112011803, "FR": 2.0732310112011803,
                                              "RL": 2.102377873966251, "RR": 2.1023778739662506}
 
 

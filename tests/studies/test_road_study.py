@@ -56,3 +56,23 @@ def test_the_cycle_study_takes_one_model_name_too():
     assert (one.realizations, one.seed, one.confidence) == (2, 1, 0.99)
     case, same = one[("C", "stopgo", "quarter")], listed[("C", "stopgo", "quarter")]
     assert case.realizations_w.tolist() == same.realizations_w.tolist()
+
+
+def test_per_rsa_powers_sum_to_the_total_and_left_equals_right_on_one_track():
+    """The expected and the Monte Carlo per-RSA powers sum to the totals; on one track (left =
+    right road) a symmetric vehicle's left and right RSAs harvest the same, and each full-model
+    RSA is the half model's of its axle."""
+    study = road_study(RoadSpec("C"), DriveSpec(speed_m_per_s=15.0, duration_s=5.0),
+                       MonteCarloSpec(2, 3, workers=1), models=("half", "full"))
+    for r in study.results.values():
+        assert sum(r.expected_per_rsa_power_w.values()) == pytest.approx(r.expected_total_power_w,
+                                                                         rel=1e-12)
+        assert sum(r.mean_per_rsa_power_w.values()) == pytest.approx(r.mean_total_power_w,
+                                                                     rel=1e-12)
+    full, half = study["full"], study["half"]
+    for powers, half_powers in ((full.expected_per_rsa_power_w, half.expected_per_rsa_power_w),
+                                (full.mean_per_rsa_power_w, half.mean_per_rsa_power_w)):
+        for axle in "FR":
+            assert powers[f"{axle}L"] == pytest.approx(powers[f"{axle}R"], rel=1e-9)
+            assert powers[f"{axle}L"] == pytest.approx(half_powers[axle], rel=1e-9)
+    assert half.mean_per_rsa_power_w["F"] != pytest.approx(half.mean_per_rsa_power_w["R"], rel=1e-6)

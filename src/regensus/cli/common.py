@@ -17,10 +17,13 @@ from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
 from regensus.errors import InputError
 from regensus.model.assembly import MODEL_NAMES
-from regensus.output.files import check_output_dir, check_result, prepare_output_dir, to_jsonable
+from regensus.output import provenance
+from regensus.output.files import (check_output_dir, check_result, prepare_output_dir,
+                                   staged_output, to_jsonable)
 
 __all__ = ["Context", "DeferredHelpOption", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band",
-           "common_options", "models", "not_given", "road_options"]
+           "common_options", "models", "not_given", "road_options", "RunInterrupted",
+           "remember_argv", "resume_option", "PIECES_PREFIX"]
 
 #: A number that is not finite, as Python or numpy print it in a text result.
 _NOT_FINITE_TEXT = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
@@ -199,6 +202,7 @@ class Context:
         self.as_json = as_json
         self.out = out
         self._params = None
+        self.warnings: list[str] = []
 
     @property
     def parameters(self):
@@ -238,7 +242,9 @@ class Context:
                                  "must print only finite numbers (the inputs are outside what "
                                  "the model can compute: make the largest ones smaller)")
         if self.as_json:
-            click.echo(json.dumps(to_jsonable(data)))
+            # Every command's object has its warnings list, empty when there are none.
+            click.echo(json.dumps(to_jsonable({**data, "warnings": data.get("warnings",
+                                                                            self.warnings)})))
         else:
             click.echo(text)
 
@@ -253,13 +259,38 @@ class Context:
             The text printed otherwise, one line each; the line `write_files` returns is
             appended.
         write_files : callable
-            ``write_files(out) -> str`` writes into the ``--out`` directory `out` (a Path)
-            and says what it wrote; called only with ``--out``.
+            ``write_files(out) -> str`` writes into `out` (a Path) and says what it wrote;
+            called only with ``--out``. `out` is a staging directory inside ``--out``
+            (:func:`regensus.output.files.staged_output`): the files are renamed into
+            ``--out`` when all were written, and none is when one fails (one error line).
         """
         out = self.output_dir()
         if out is not None:
-            lines.append(write_files(out))
+            # All or nothing: a failed write (disk full) leaves no file of this run.
+            with staged_output(out) as stage:
+                said = write_files(stage)
+            lines.append(said.replace(str(stage), str(out)))
         self.emit(data, "\n".join(lines))
+
+    def warn(self, lines) -> list[str]:
+        """Report warnings: one ``regensus: warning: ...`` line each on stderr, or, with
+        ``--json``, only in the ``warnings`` list of the printed object (stderr stays empty).
+
+        Parameters
+        ----------
+        lines : iterable of str
+            The warnings, one line each, without the ``regensus: warning:`` prefix.
+
+        Returns
+        -------
+        list of str
+            Every warning of the command so far (what its JSON ``warnings`` list holds).
+        """
+        for line in lines:
+            self.warnings.append(line)
+            if not self.as_json:
+                click.echo(f"regensus: warning: {line}", err=True)
+        return self.warnings
 
     def progress_bar(self, total: int, label: str, quiet: bool) -> ProgressBar:
         """A progress bar on stderr, silent with ``--quiet`` or ``--json``.
@@ -318,10 +349,14 @@ def common_options(func):
         ctx = Context(vehicle, harvester, assignments, as_json, out)
         if out is not None:
             check_output_dir(out)  # reject a bad --out before any work, creating nothing
+        ctx.command_name = click.get_current_context().info_name
+        ctx.options = {"vehicle": vehicle, "harvester": harvester, "assignments": assignments,
+                       "as_json": as_json, "out": out, **kwargs}
         # An overflow inside a study gives inf or NaN in its result, which Context.emit and
         # the file writers refuse with one line; numpy's warning on the way would only add
         # noise (and a source line of ours) to that message.
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"), \
+                provenance.recording(lambda: provenance_record(ctx)):
             return func(ctx, **kwargs)
 
     return wrapper
@@ -332,3 +367,104 @@ def _at_most_once(option: str, values: tuple):
     if len(values) > 1:
         raise checks.invalid(option, list(values), "must be given at most once")
     return values[0] if values else None
+
+
+# --------------------------------------------------------------------------------------------
+# Provenance and resumable runs
+# --------------------------------------------------------------------------------------------
+
+#: The command line of the running ``regensus`` (after the program name), for provenance.
+_ARGV: list[str] = []
+#: Name prefix of the default pieces directory (inside ``--out``, or the temp directory).
+PIECES_PREFIX = ".regensus-pieces-"
+
+
+def remember_argv(argv) -> None:
+    """Record the command line the provenance of every result file names.
+
+    Parameters
+    ----------
+    argv : sequence of str
+        The arguments after the program name.
+    """
+    _ARGV[:] = [str(a) for a in argv]
+
+
+def provenance_record(ctx: Context) -> dict:
+    """The provenance record of the command `ctx` runs (software, argv, options, parameters).
+
+    Parameters
+    ----------
+    ctx : Context
+        A command's context (made by :func:`common_options`).
+
+    Returns
+    -------
+    dict
+        :func:`regensus.output.provenance.make_record`'s record.
+    """
+    import hashlib
+
+    options = dict(ctx.options)
+    inputs = {}
+    cycle = options.get("cycle_name")
+    if isinstance(cycle, str) and Path(cycle).is_file():
+        inputs["cycle_name"] = {"path": str(Path(cycle).resolve()),
+                                "sha256": hashlib.sha256(Path(cycle).read_bytes()).hexdigest()}
+    names = models(options["model_name"]) if "model_name" in options else MODEL_NAMES
+    return provenance.make_record(ctx.command_name, options, _ARGV, ctx.parameters.to_dict(),
+                                  names, inputs)
+
+
+class RunInterrupted(Exception):
+    """Ctrl-C during a resumable run; the message says what was saved (may be empty)."""
+
+
+def resume_option(func):
+    """Attach ``--resume DIR`` and run the command with a store of finished realizations.
+
+    Each finished road realization is saved in DIR (default: a hidden folder
+    ``.regensus-pieces-<hash>`` inside ``--out``, or in the system temp directory without
+    ``--out``, named by the request's hash); a run of the same request continues from them.
+    On Ctrl-C :class:`RunInterrupted` says how many are saved and how to continue; when the
+    command completes the pieces are removed. Apply it below :func:`common_options`.
+
+    Parameters
+    ----------
+    func : callable
+        The command function, taking the :class:`Context` first.
+
+    Returns
+    -------
+    callable
+    """
+    @click.option("--resume", "resume", type=click.Path(), default=None, metavar="DIR",
+                  help="Save finished road realizations in DIR and continue from those "
+                       "already there (after Ctrl-C or a killed run).")
+    @functools.wraps(func)
+    def wrapper(ctx, *args, resume=None, **kwargs):
+        from regensus.studies.pieces import RealizationStore, realization_store
+
+        if resume is not None and not str(resume).strip():
+            raise checks.invalid("--resume", resume, "must be a non-empty path")
+        store = RealizationStore(
+            resume, lambda: provenance.request_identity(provenance.current()),
+            default_directory=lambda sha: _default_pieces_dir(ctx, sha))
+        if resume is not None:
+            store.prepare()  # a directory of another run is refused before any work
+        with realization_store(store):
+            try:
+                result = func(ctx, *args, **kwargs)
+            except KeyboardInterrupt:
+                raise RunInterrupted(store.interrupted_text()) from None
+        store.remove()  # the command completed: its pieces are no longer needed
+        return result
+
+    return wrapper
+
+
+def _default_pieces_dir(ctx: Context, sha256: str) -> Path:
+    import tempfile
+
+    parent = Path(ctx.out) if ctx.out is not None else Path(tempfile.gettempdir())
+    return parent / f"{PIECES_PREFIX}{sha256[:16]}"

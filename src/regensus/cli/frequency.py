@@ -107,7 +107,7 @@ def _transmissibility_dict(r) -> dict:
         "model": r.model_name,
         "excited_wheel": r.excitation,
         "frequency_hz": r.frequency_hz,
-        "power_w_per_m2": r.per_rsa_w_per_m2,
+        "per_rsa_w_per_m2": r.per_rsa_w_per_m2,
         "total_w_per_m2": r.total_w_per_m2,
         "peaks": [{"frequency_hz": p.frequency_hz, "total_w_per_m2": p.total_w_per_m2}
                   for p in r.peaks],
@@ -121,7 +121,8 @@ def _write_freq(out, f, results: dict, cog) -> str:
     suffix = f"_cog_{cog}" if cog else ""
     for name, r in results.items():
         columns = {"frequency_hz": r.frequency_hz}
-        columns.update({f"power_{c}_w_per_m2": v for c, v in r.per_rsa_w_per_m2.items()})
+        # An RSA's column takes its name where the total's has "total" (docs/cli.md, Names).
+        columns.update({f"{c}_w_per_m2": v for c, v in r.per_rsa_w_per_m2.items()})
         columns["total_w_per_m2"] = r.total_w_per_m2
         write_csv(out / f"freq_{name}{suffix}.csv", columns,
                   f"{name} model, wheel {r.excitation} excited: mean harvested power / Y^2")
@@ -208,11 +209,7 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     for name, r in results.items():
         peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
         lines.append(f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}")
-    warnings = _coarse_grid_warnings(built, f)
-    if warnings and ctx.as_json:
-        data["warnings"] = warnings  # stdout stays one JSON object, stderr stays clean
-    for warning in [] if ctx.as_json else warnings:
-        click.echo(f"warning: {warning}", err=True)
+    data["warnings"] = ctx.warn(_coarse_grid_warnings(built, f))
     ctx.finish(data, lines, lambda out: _write_freq(out, f, results, cog))
 
 

@@ -92,17 +92,8 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
                        progress=bar.update)
     bar.close()
     data, lines = _road_report(study, speed, tracks, seed)
-    _warn(ctx, study.warnings)
+    data["warnings"] = ctx.warn(study.warnings)
     ctx.finish(data, lines, lambda out: _write_road_files(out, study, data, speed))
-
-
-def _warn(ctx, warnings) -> None:
-    """Each warning as one stderr line; with --json the object's ``warnings`` list holds them
-    and stderr stays empty (as it does of the progress bar)."""
-    if ctx.as_json:
-        return
-    for line in warnings:
-        click.echo(f"regensus: warning: {line}", err=True)
 
 
 def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:
@@ -113,11 +104,12 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
              f"model's own total"]
     for name, r in study.results.items():
         entry = {"expected_total_power_w": r.expected_total_power_w,
-                 "expected_power_per_rsa_w": r.expected_power_per_rsa_w,
+                 "expected_per_rsa_power_w": r.expected_per_rsa_power_w,
                  "vehicle_scale": r.vehicle_scale}
         line = f"  {name:8s} expected {r.expected_total_power_w:.6g} W"
         if r.realizations_w is not None:
-            entry.update(mean_total_power_w=r.mean_total_power_w, ci_low_w=r.ci_low_w,
+            entry.update(mean_total_power_w=r.mean_total_power_w,
+                         mean_per_rsa_power_w=r.mean_per_rsa_power_w, ci_low_w=r.ci_low_w,
                          ci_high_w=r.ci_high_w, confidence=study.confidence,
                          realizations_w=r.realizations_w)
             line += (f"; Monte Carlo {r.mean_total_power_w:.6g} W, {100 * study.confidence:g} % CI "
@@ -127,7 +119,7 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
         lines.append(line)
     if study.realizations:
         data.update(realizations=study.realizations, seed=seed, duration_s=study.duration_s,
-                    transient_s=study.transient_s, warnings=list(study.warnings))
+                    transient_s=study.transient_s)
     return data, lines
 
 
@@ -213,7 +205,7 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
                         progress=bar.update)
     bar.close()
     data, lines = _cycle_report(study, tracks, seed)
-    _warn(ctx, study.warnings)
+    data["warnings"] = ctx.warn(study.warnings)
     ctx.finish(data, lines, lambda out: _write_cycle_files(out, study, data, seed))
 
 
@@ -226,7 +218,7 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
             "seed": seed, "confidence": study.confidence, "tracks": tracks,
             "step_s": study.step_s,
             "duration_s": cyc.duration_s, "moving_time_s": cyc.moving_time_s,
-            "distance_m": cyc.distance_m, "warnings": list(study.warnings)}
+            "distance_m": cyc.distance_m}
     lines = [f"{name} ({cyc.duration_s:g} s, {cyc.distance_m / 1000:.2f} km) on ISO 8608 class "
              f"{letter}, {study.realizations} road realizations, seed {seed}; each model's own "
              f"total, stops included"]

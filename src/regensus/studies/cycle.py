@@ -22,7 +22,7 @@ the instantaneous speed.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import trapezoid
@@ -32,7 +32,7 @@ from regensus.excitation.cycles import DrivingCycle
 from regensus.excitation.iso8608 import class_power_factor
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
-from regensus.solvers.stochastic import expected_total_power_vs_speed
+from regensus.solvers.stochastic import expected_power
 from regensus.studies.drive import DEFAULT_CYCLE_STEP_S, DriveSetup, build_models
 from regensus.studies.montecarlo import (ConfidenceInterval, confidence_interval,
                                           separation_warnings)
@@ -78,6 +78,12 @@ class CycleCase:
         The same over the moving time [W].
     expected_total_power_w, expected_moving_power_w : float
         Quasi-stationary expected values, stops included and over the moving time [W].
+    mean_per_rsa_power_w : dict of str to float, optional
+        ``mean_total_power_w`` per shock absorber (RSA name to power, from each RSA's
+        exactly integrated harvested energy; they sum to the total) [W]; default empty.
+    expected_per_rsa_power_w : dict of str to float, optional
+        ``expected_total_power_w`` per shock absorber (they sum to the total) [W]; default
+        empty.
     """
 
     road_class: str
@@ -95,6 +101,8 @@ class CycleCase:
     ci_moving_high_w: float
     expected_total_power_w: float
     expected_moving_power_w: float
+    mean_per_rsa_power_w: dict = field(default_factory=dict)
+    expected_per_rsa_power_w: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         """The case as a dict of the CLI's and the figures' JSON keys.
@@ -110,6 +118,7 @@ class CycleCase:
             "confidence": self.confidence,
             "realizations": int(self.realizations_w.size),
             "mean_total_power_w": self.mean_total_power_w,
+            "mean_per_rsa_power_w": dict(self.mean_per_rsa_power_w),
             "ci_low_w": self.ci_low_w,
             "ci_high_w": self.ci_high_w,
             "realizations_w": self.realizations_w,
@@ -118,6 +127,7 @@ class CycleCase:
             "ci_moving_high_w": self.ci_moving_high_w,
             "realizations_moving_w": self.realizations_moving_w,
             "expected_total_power_w": self.expected_total_power_w,
+            "expected_per_rsa_power_w": dict(self.expected_per_rsa_power_w),
             "expected_moving_power_w": self.expected_moving_power_w,
         }
 
@@ -320,23 +330,44 @@ def _separation_warnings(cases: dict, roads: tuple, cycle_names: tuple,
     return tuple(lines)
 
 
-def _cycle_energies_j(run) -> tuple[float, float]:
-    """Harvested energy over the whole run and during its stops [J]."""
-    return run.energy.harvested_j, sum(run.window_harvested_j)
+#: Corners of the largest model: every model's measured row has this many per-RSA slots (a
+#: realization's rows are one array), those beyond its corners zero.
+_MAX_CORNERS = 4
+
+
+def _cycle_energies_j(run) -> tuple[float, ...]:
+    """Harvested energy over the whole run, during its stops, then of each RSA over the
+    whole run (padded with zeros to four) [J].
+
+    A cycle is averaged from its first sample (``averaging_start_s`` 0), so each RSA's mean
+    power over the averaging interval times its length is the RSA's energy over the run.
+    """
+    length = run.averaging_stop_s - run.averaging_start_s
+    per_rsa = [run.mean_power_per_rsa_w[c] * length for c in run.corner_names]
+    return (run.energy.harvested_j, sum(run.window_harvested_j), *per_rsa,
+            *[0.0] * (_MAX_CORNERS - len(per_rsa)))
 
 
 def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray,
                  confidence: float) -> dict:
-    """The cases of model `j` from its energies, shape (realizations, cycles, 2)."""
+    """The cases of model `j` from its energies, shape (realizations, cycles, 2 + 4): the
+    whole run's and the stops' harvested energy, then each RSA's (:func:`_cycle_energies_j`)."""
     model = setup.models[j]
+    corners = model.corner_names
     reference = roads[0].road_class
     top_speed = max(drive.cycle.max_speed_m_per_s for drive in setup.drives)
     speeds = np.linspace(0.0, top_speed, _EXPECTED_SPEED_POINTS)
-    expected_ref = expected_total_power_vs_speed(model, setup.spectrum, speeds, roads[0].tracks)
+    # The grid and its 2001 points are those of expected_total_power_vs_speed (same totals).
+    expected = [expected_power(model, setup.spectrum, float(v), roads[0].tracks, points=2001)
+                for v in speeds]
+    expected_ref = np.array([e.total_w for e in expected])
     cases = {}
     for i, drive in enumerate(setup.drives):
         cycle = drive.cycle
         expected_all, expected_moving = quasi_stationary_power_w(cycle, speeds, expected_ref)
+        expected_rsa = {c: quasi_stationary_power_w(cycle, speeds,
+                                                    [e.per_rsa_w[c] for e in expected])[0]
+                        for c in corners}
         for road in roads:
             letter = road.road_class
             factor = class_power_factor(letter, reference=reference)
@@ -344,6 +375,8 @@ def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray
             moving = factor * (energies_j[:, i, 0] - energies_j[:, i, 1]) / cycle.moving_time_s
             ci = confidence_interval(total, confidence)
             ci_moving = confidence_interval(moving, confidence)
+            per_rsa = {c: factor * float(np.mean(energies_j[:, i, 2 + k])) / drive.averaging_s
+                       for k, c in enumerate(corners)}
             cases[(letter, drive.name, model.name)] = CycleCase(
                 road_class=letter, cycle_name=drive.name, model_name=model.name,
                 vehicle_scale=VEHICLE_SCALE[model.name], confidence=confidence,
@@ -353,5 +386,7 @@ def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray
                 ci_moving_high_w=ci_moving.high,
                 expected_total_power_w=factor * expected_all,
                 expected_moving_power_w=factor * expected_moving,
+                mean_per_rsa_power_w=per_rsa,
+                expected_per_rsa_power_w={c: factor * p for c, p in expected_rsa.items()},
             )
     return cases

@@ -32,12 +32,15 @@ class RoadModelResult:
         How many of this model make a vehicle (4 quarter, 2 half, 1 full).
     expected_total_power_w : float
         Expected total harvested power, from the road PSD [W].
-    expected_power_per_rsa_w : dict of str to float
-        The same per shock absorber [W].
+    expected_per_rsa_power_w : dict of str to float
+        The same per shock absorber (RSA name to power; they sum to the total) [W].
     realizations_w : numpy.ndarray, optional
         Monte Carlo: the time-mean total power of each road realization [W].
     mean_total_power_w : float, optional
         Monte Carlo: the mean over the realizations [W].
+    mean_per_rsa_power_w : dict of str to float, optional
+        Monte Carlo: the same per shock absorber (RSA name to power; they sum to the
+        total) [W].
     ci_low_w, ci_high_w : float, optional
         Monte Carlo: the confidence interval of that mean, on the log scale so never below
         zero (:func:`~regensus.studies.montecarlo.confidence_interval`) [W].
@@ -46,9 +49,10 @@ class RoadModelResult:
     model_name: str
     vehicle_scale: int
     expected_total_power_w: float
-    expected_power_per_rsa_w: dict
+    expected_per_rsa_power_w: dict
     realizations_w: np.ndarray | None = None
     mean_total_power_w: float | None = None
+    mean_per_rsa_power_w: dict | None = None
     ci_low_w: float | None = None
     ci_high_w: float | None = None
 
@@ -171,17 +175,18 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
         expected = expected_power(model, spectrum, drive.speed_m_per_s, road.tracks)
         results[model.name] = RoadModelResult(
             model_name=model.name, vehicle_scale=VEHICLE_SCALE[model.name],
-            expected_total_power_w=expected.total_w, expected_power_per_rsa_w=expected.per_rsa_w)
+            expected_total_power_w=expected.total_w, expected_per_rsa_power_w=expected.per_rsa_w)
     if monte_carlo is None:
         return RoadStudy(results=results, road=road, drive=drive)
     setup = DriveSetup(road, [drive], model_objs, params)
-    rows = setup.monte_carlo(_mean_total_power_w, monte_carlo, progress)[:, 0, :, 0]
+    rows = setup.monte_carlo(_mean_powers_w, monte_carlo, progress)[:, 0, :, :]
     intervals = {}
     for j, model in enumerate(model_objs):
-        ci = intervals[model.name] = confidence_interval(rows[:, j], monte_carlo.confidence)
+        ci = intervals[model.name] = confidence_interval(rows[:, j, 0], monte_carlo.confidence)
+        per_rsa = {c: float(np.mean(rows[:, j, 1 + k])) for k, c in enumerate(model.corner_names)}
         results[model.name] = dataclasses.replace(
-            results[model.name], realizations_w=rows[:, j], mean_total_power_w=ci.mean,
-            ci_low_w=ci.low, ci_high_w=ci.high)
+            results[model.name], realizations_w=rows[:, j, 0], mean_total_power_w=ci.mean,
+            mean_per_rsa_power_w=per_rsa, ci_low_w=ci.low, ci_high_w=ci.high)
     (prepared,) = setup.drives
     warnings = separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals})
     return RoadStudy(results=results, road=road, drive=drive, monte_carlo=monte_carlo,
@@ -189,5 +194,12 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
                      warnings=tuple(warnings))
 
 
-def _mean_total_power_w(run) -> tuple[float]:
-    return (run.mean_total_power_w,)
+#: Corners of the largest model: every model's measured row has this many per-RSA slots (a
+#: realization's rows are one array), those beyond its corners zero.
+_MAX_CORNERS = 4
+
+
+def _mean_powers_w(run) -> tuple[float, ...]:
+    """The run's mean total power, then each RSA's (padded with zeros to four) [W]."""
+    per_rsa = [run.mean_power_per_rsa_w[c] for c in run.corner_names]
+    return (run.mean_total_power_w, *per_rsa, *[0.0] * (_MAX_CORNERS - len(per_rsa)))
