@@ -449,9 +449,9 @@ def test_step_too_coarse_for_the_fastest_mechanical_mode(models, speed):
             wheel_inputs(model, SINE, speed, grid(1.0, 0.02))
 
 
-@pytest.mark.parametrize("speed", [-5.0, -1e-9, math.nan, math.inf])
+@pytest.mark.parametrize("speed", [-5.0, -1e-9, math.nan, math.inf, 150.000001, 1e6])
 def test_bad_constant_speed(models, speed):
-    with pytest.raises(InputError, match="speed_m_per_s = .*: must be a finite number >= 0"):
+    with pytest.raises(InputError, match=r"speed_m_per_s = .*: must lie in \[0, 150\] m/s"):
         wheel_inputs(models["half"], SINE, speed, grid(0.1, 1e-3))
     with pytest.raises(InputError, match="speed"):
         ConstantSpeed(speed)

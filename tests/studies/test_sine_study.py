@@ -191,8 +191,9 @@ def test_time_and_frequency_methods_agree_on_one_speed():
 
 
 @pytest.mark.parametrize("kwargs, fragment", [
-    ({"speeds_m_per_s": (1.0, -2.0)}, r"speeds_m_per_s\[1\] = -2\.0: must be a finite number >= 0"),
-    ({"speeds_m_per_s": (math.nan,)}, r"speeds_m_per_s\[0\] = nan: must be a finite number"),
+    ({"speeds_m_per_s": (1.0, -2.0)}, r"speeds_m_per_s\[1\] = -2\.0: must lie in \[0, 150\] m/s"),
+    ({"speeds_m_per_s": (math.nan,)}, r"speeds_m_per_s\[0\] = nan: must lie in \[0, 150\] m/s"),
+    ({"speeds_m_per_s": (1.0, 150.5)}, r"speeds_m_per_s\[1\] = 150\.5: must lie in \[0, 150\] m/s"),
     ({"speeds_m_per_s": ()}, "at least one speed"),
     ({"amplitude_m": 0.0}, "amplitude"),
     ({"wavelength_m": -1.0}, "wavelength"),

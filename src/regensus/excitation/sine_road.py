@@ -24,7 +24,21 @@ import numpy as np
 from regensus import checks
 from regensus.errors import InputError, ParameterError
 
-__all__ = ["Road", "SineRoad", "road_positions", "track_row"]
+__all__ = ["Road", "SineRoad", "road_positions", "track_row", "MAX_SINE_AMPLITUDE_M",
+           "SINE_WAVELENGTH_RANGE_M"]
+
+#: Largest sine road amplitude [m]. The models are linear about a static equilibrium: a
+#: suspension travels about +-0.1 m and a tyre deflects a few cm before it leaves the road,
+#: so 1 m (a 2 m crest to trough, the paper uses 0.03 m) is already far past what they can
+#: mean; beyond it a result is a number of the equations, not of a vehicle (1e150 m gave
+#: 1e304 W).
+MAX_SINE_AMPLITUDE_M = 1.0
+
+#: Shortest and longest sine road wavelength [m]. 1 cm is coarse texture, shorter than a
+#: tyre's contact patch (about 0.1 m), so the point contact of the models is then already an
+#: idealisation; ISO 8608's band is 0.35 to 90 m. 10 km is a long hill: a longer wave is a
+#: grade, not a vibration (at 150 m/s it excites below 0.015 Hz).
+SINE_WAVELENGTH_RANGE_M = (0.01, 1e4)
 
 # Relative tolerance on the road's end: a distance integrated from a speed trace may overshoot
 # a road of exactly that length by rounding; beyond this it is a user error.
@@ -137,9 +151,9 @@ class SineRoad:
     Parameters
     ----------
     amplitude_m : float
-        Amplitude A [m], finite and >= 0.
+        Amplitude A [m], in [0, 1] (:data:`MAX_SINE_AMPLITUDE_M`).
     wavelength_m : float
-        Wavelength [m], finite and > 0.
+        Wavelength [m], in [0.01, 1e4] (:data:`SINE_WAVELENGTH_RANGE_M`).
     phase_rad : float, optional
         Phase at s = 0 [rad], default 0.0.
     """
@@ -149,10 +163,14 @@ class SineRoad:
     phase_rad: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "amplitude_m",
-                           checks.non_negative("amplitude_m", self.amplitude_m, ParameterError))
-        object.__setattr__(self, "wavelength_m",
-                           checks.positive("wavelength_m", self.wavelength_m, ParameterError))
+        amplitude = checks.in_interval(
+            "amplitude_m", self.amplitude_m, 0.0, MAX_SINE_AMPLITUDE_M, error=ParameterError,
+            unit="m", why="a suspension travels about 0.1 m; the models are linear about rest")
+        wavelength = checks.in_interval(
+            "wavelength_m", self.wavelength_m, *SINE_WAVELENGTH_RANGE_M, error=ParameterError,
+            unit="m", why="coarse road texture to a long hill")
+        object.__setattr__(self, "amplitude_m", amplitude + 0.0)  # -0.0 as 0.0
+        object.__setattr__(self, "wavelength_m", wavelength)
         object.__setattr__(self, "phase_rad",
                            checks.finite("phase_rad", self.phase_rad, ParameterError))
 

@@ -16,10 +16,40 @@ from typing import Protocol
 import numpy as np
 
 from regensus import checks
-from regensus.errors import InputError
+from regensus.errors import InputError, RegensusError
+from regensus.excitation.cycle_data import MAX_SPEED_M_PER_S
 from regensus.excitation.cycles import DrivingCycle, check_speed_samples
 
-__all__ = ["ConstantSpeed", "SpeedProfile", "SpeedTrace", "as_speed_profile"]
+__all__ = ["ConstantSpeed", "SpeedProfile", "SpeedTrace", "as_speed_profile", "check_speed"]
+
+# A constant speed obeys the driving cycles' bound (cycle_data.MAX_SPEED_M_PER_S, 150 m/s =
+# 540 km/h, above any road vehicle's top speed): one speed limit wherever a speed is read.
+_SPEED_REASON = "a road vehicle's speed, 540 km/h at most, as for driving cycles"
+
+
+def check_speed(name: str, value, error: type[RegensusError] = InputError) -> float:
+    """`value` as a constant vehicle speed [m/s] in [0, :data:`MAX_SPEED_M_PER_S`] (150 m/s).
+
+    Above 150 m/s (540 km/h) no road vehicle drives: such a value is a unit mistake (km/h
+    typed for m/s) or junk, and the road's excitation frequencies it gives mean nothing.
+
+    Parameters
+    ----------
+    name : str
+        Name used in the error message (``speed_m_per_s``, ``speeds_m_per_s[2]``).
+    value : object
+        A real number [m/s].
+    error : type, optional
+        Exception class raised, default :class:`~regensus.errors.InputError`.
+
+    Returns
+    -------
+    float
+        The speed; -0.0 is returned as 0.0.
+    """
+    speed = checks.in_interval(name, value, 0.0, MAX_SPEED_M_PER_S, error=error, unit="m/s",
+                               why=_SPEED_REASON)
+    return speed + 0.0  # -0.0 becomes 0.0, so "-0 m/s" is never echoed
 
 
 class SpeedProfile(Protocol):
@@ -53,14 +83,13 @@ class ConstantSpeed:
     Parameters
     ----------
     speed_m_per_s : float
-        The speed [m/s], finite and >= 0.
+        The speed [m/s], in [0, 150] (:func:`check_speed`).
     """
 
     speed_m_per_s: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "speed_m_per_s",
-                           checks.non_negative("speed_m_per_s", self.speed_m_per_s))
+        object.__setattr__(self, "speed_m_per_s", check_speed("speed_m_per_s", self.speed_m_per_s))
 
     @property
     def duration_s(self) -> float:

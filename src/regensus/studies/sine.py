@@ -31,6 +31,7 @@ from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.excitation.sine_road import SineRoad
+from regensus.excitation.speed import check_speed
 from regensus.limits import check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
@@ -106,10 +107,8 @@ def _check(speeds, amplitude_m, wavelength_m, method):
         raise checks.invalid("speeds_m_per_s", speeds, "must be numbers [m/s]") from None
     if v.ndim != 1 or v.size == 0:
         raise checks.invalid("speeds_m_per_s", speeds, "must hold at least one speed [m/s]")
-    bad = [k for k, x in enumerate(v) if not math.isfinite(x) or x < 0]
-    if bad:
-        raise checks.invalid(f"speeds_m_per_s[{bad[0]}]", float(v[bad[0]]),
-                             "must be a finite number >= 0 [m/s]")
+    # Each speed in [0, 150] m/s, as every constant speed (excitation.speed.check_speed).
+    v = np.array([check_speed(f"speeds_m_per_s[{k}]", float(x)) for k, x in enumerate(v)])
     checks.positive("amplitude_m", amplitude_m, unit="m")
     checks.positive("wavelength_m", wavelength_m, unit="m")
     checks.one_of("method", method, ("time", "frequency"))

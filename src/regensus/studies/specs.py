@@ -25,6 +25,7 @@ from regensus.errors import InputError
 from regensus.excitation.cycle_data import canonical_cycle_name
 from regensus.excitation.cycles import DrivingCycle, load_cycle
 from regensus.excitation.iso8608 import RoadSpectrum, road_class_letter
+from regensus.excitation.speed import check_speed
 from regensus.studies.montecarlo import check_confidence, check_realizations, check_seed
 
 __all__ = ["COHERENCE_MODELS", "DEFAULT_DURATION_S", "DriveSpec", "MonteCarloSpec", "RoadSpec"]
@@ -183,7 +184,7 @@ class DriveSpec:
     Parameters
     ----------
     speed_m_per_s : float, optional
-        Constant speed [m/s], finite and >= 0 (a Monte Carlo run needs > 0).
+        Constant speed [m/s], in [0, 150] (a Monte Carlo run needs > 0).
     duration_s : float, optional
         Constant speed: averaging time after the start transient [s], > 0; default
         :data:`DEFAULT_DURATION_S` (60 s). Must be None for a cycle (it sets its duration).
@@ -226,7 +227,7 @@ class DriveSpec:
             raise checks.invalid("cycle", self.cycle, "must be None when speed_m_per_s is "
                                  "given (a drive is a constant speed or a cycle, not both)")
         if self.cycle is None:
-            _set(self, "speed_m_per_s", checks.non_negative("speed_m_per_s", self.speed_m_per_s))
+            _set(self, "speed_m_per_s", check_speed("speed_m_per_s", self.speed_m_per_s))
             duration = DEFAULT_DURATION_S if self.duration_s is None else self.duration_s
             _set(self, "duration_s", checks.positive("duration_s", duration))
         else:
