@@ -3,7 +3,9 @@ every validation rule, the COG positions of Fig. 11."""
 
 from __future__ import annotations
 
+import itertools
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -228,11 +230,10 @@ def test_unknown_key_suggests_nearest():
         VehicleParameters().with_values(zzz=1)
 
 
-def test_with_assignments_in_order():
+def test_with_assignments():
     params = ParameterSet().with_assignments([
-        "harvester.load_resistance_ohm=20",
-        "vehicle.body_mass_kg = 1000",
         "harvester.load_resistance_ohm=25.5",
+        "vehicle.body_mass_kg = 1000",
         "vehicle.cog_to_front_axle_m=1.2",
     ])
     assert params.harvester.load_resistance_ohm == 25.5
@@ -242,6 +243,62 @@ def test_with_assignments_in_order():
     assert params.harvester.derived().total_resistance_ohm == 35.5
     # The original is unchanged (frozen dataclasses).
     assert ParameterSet().harvester.load_resistance_ohm == 10.0
+
+
+def test_a_parameter_assigned_twice_is_refused_as_ambiguous():
+    for texts in (["harvester.load_resistance_ohm=20", "harvester.load_resistance_ohm=25.5"],
+                  ["harvester.load_resistance_ohm=20", " harvester.load_resistance_ohm = 20"]):
+        with pytest.raises(ParameterError) as info:
+            ParameterSet().with_assignments(texts)
+        assert str(info.value).startswith(
+            "--set = 'harvester.load_resistance_ohm': must set a parameter once (given '20', "
+            "then ")
+
+
+# Pairs whose cross-parameter rule (the COG strictly between the axles or the tracks) or a
+# derived range judges them together: only the final values count.
+ORDER_CASES = [
+    (["vehicle.wheelbase_m=5", "vehicle.cog_to_front_axle_m=4"], None),
+    (["vehicle.track_width_m=2.5", "vehicle.cog_to_left_track_m=2", "vehicle.wheelbase_m=1"],
+     None),
+    (["vehicle.wheelbase_m=2", "vehicle.cog_to_front_axle_m=2.5"],
+     r"^--set vehicle\.cog_to_front_axle_m = 2\.5: must lie in \(0, 2\) m"),
+    (["vehicle.body_mass_kg=0", "vehicle.wheel_mass_kg=-1"],
+     r"^--set vehicle\.body_mass_kg = 0\.0: must lie in"),
+    (["harvester.gear_ratio=40", "harvester.flywheel_inertia_kg_m2=0.1",
+      "harvester.load_resistance_ohm=1"], None),
+]
+
+
+@pytest.mark.parametrize("texts,error", ORDER_CASES)
+def test_assignments_are_applied_as_a_whole_in_any_order(texts, error):
+    """Every order of the same assignments gives the same parameters, or the same error."""
+    outcomes = set()
+    for order in itertools.permutations(texts):
+        try:
+            outcomes.add(ParameterSet().with_assignments(list(order)))
+        except ParameterError as exc:
+            outcomes.add(str(exc))
+    assert len(outcomes) == 1, outcomes
+    (outcome,) = outcomes
+    if error is None:
+        assert isinstance(outcome, ParameterSet)
+    else:
+        assert re.match(error, outcome), outcome
+
+
+def test_files_and_assignments_are_checked_on_the_final_values(tmp_path):
+    """A file's COG outside the preset's wheelbase is accepted when --set (or the same file)
+    makes the wheelbase long enough; the error names where its value came from."""
+    cog = write_toml(tmp_path / "cog.toml", "vehicle", {"cog_to_front_axle_m": 4.0})
+    params = load_parameters(cog, None, ["vehicle.wheelbase_m=5"])
+    assert (params.vehicle.wheelbase_m, params.vehicle.front_distance_m) == (5.0, 4.0)
+    with pytest.raises(ParameterError, match=r"^vehicle file .*cog\.toml, vehicle\.cog_to_front_axle_m"
+                                             r" = 4\.0: must lie in \(0, 3\.2\) m"):
+        load_parameters(cog)
+    # An assignment replaces the file's value, and is what the error names.
+    with pytest.raises(ParameterError, match=r"^--set vehicle\.cog_to_front_axle_m = 6\.0: "):
+        load_parameters(cog, None, ["vehicle.wheelbase_m=5", "vehicle.cog_to_front_axle_m=6"])
 
 
 @pytest.mark.parametrize("text,match", [

@@ -25,6 +25,7 @@ from regensus import checks
 from regensus.errors import DataFileError, ParameterError
 
 __all__ = [
+    "ParameterChanges",
     "ParameterSection",
     "invalid_file",
     "file_label",
@@ -282,13 +283,38 @@ class ParameterSection:
             On an unknown name (the nearest valid name is suggested) or an invalid value.
         """
         start = base if base is not None else cls.preset()  # type: ignore[attr-defined]
+        return dataclasses.replace(start, **cls.coerce_values(values))
+
+    @classmethod
+    def coerce_values(cls, values: Mapping[str, Any]) -> dict[str, Any]:
+        """Check the names of a mapping and read its values as numbers (or keywords), each
+        on its own: the ranges, and rules across parameters, are checked when the values
+        are applied together (:meth:`from_dict`).
+
+        Parameters
+        ----------
+        values : mapping
+            Parameter names (as in the TOML schema) to values (numbers, or text that reads
+            as one).
+
+        Returns
+        -------
+        dict
+            The same names to floats, ``None`` or keyword strings.
+
+        Raises
+        ------
+        ParameterError
+            On an unknown name (the nearest valid name is suggested) or a value that is not
+            a number.
+        """
         known = cls.keys()
-        changes = {}
+        coerced = {}
         for key, value in values.items():
             if key not in known:
                 raise unknown_parameter(cls.SECTION, key, known)
-            changes[key] = cls._coerce(key, value)
-        return dataclasses.replace(start, **changes)
+            coerced[key] = cls._coerce(key, value)
+        return coerced
 
     def with_values(self, **changes: Any):
         """Return a copy with some parameters changed (validated, unknown names rejected).
@@ -317,3 +343,119 @@ class ParameterSection:
         dict
         """
         return dataclasses.asdict(self)  # type: ignore[call-overload]
+
+
+class ParameterChanges:
+    """Parameter values read from files and ``--set`` assignments, each with where it came
+    from, applied at once and then checked: the ranges, and rules across parameters (the
+    COG inside the wheelbase), are judged on the final values, so the order in which the
+    values were given never changes the outcome.
+
+    A later file's value replaces an earlier one's and an assignment replaces a file's;
+    a parameter assigned twice is refused as ambiguous.
+
+    Parameters
+    ----------
+    classes : mapping of str to type
+        Section name to its :class:`ParameterSection` subclass.
+    """
+
+    def __init__(self, classes: Mapping[str, type[ParameterSection]]) -> None:
+        self.classes = dict(classes)
+        # section -> key -> (value read, where it came from: the prefix of an error message)
+        self.values: dict[str, dict[str, tuple[Any, str]]] = {s: {} for s in self.classes}
+        self._assigned: dict[tuple[str, str], str] = {}
+
+    def add_mapping(self, data: Mapping[str, Any], where: str) -> None:
+        """Read the sections of a file (or mapping).
+
+        Parameters
+        ----------
+        data : mapping
+            Section name to a mapping of keys to values.
+        where : str
+            The prefix of its error messages (``"vehicle file v.toml, "``, or ``""``).
+
+        Raises
+        ------
+        DataFileError
+            On an unknown section or one that is not a table.
+        ParameterError
+            On an unknown key or a value that is not a number.
+        """
+        for section, values in data.items():
+            if section not in self.classes:
+                raise unknown_name(f"{where}section", section, "section", tuple(self.classes),
+                                   DataFileError)
+            if not isinstance(values, Mapping):
+                raise checks.invalid(f"{where}{section}", values,
+                                     "must be a table of key = value pairs", DataFileError)
+            try:
+                coerced = self.classes[section].coerce_values(values)
+            except ParameterError as exc:
+                raise ParameterError(f"{where}{exc}") from None
+            self.values[section].update({k: (v, where) for k, v in coerced.items()})
+
+    def add_assignment(self, section: str, key: str, value: str) -> None:
+        """Read one ``--set section.key=value`` (its name already checked).
+
+        Parameters
+        ----------
+        section, key : str
+            The parameter.
+        value : str
+            Its value as typed.
+
+        Raises
+        ------
+        ParameterError
+            ``--set = 'section.key': must set a parameter once ...`` when it is assigned a
+            second time; ``--set section.key = 'x': must be a number`` and the like.
+        """
+        if (section, key) in self._assigned:
+            raise checks.invalid("--set", f"{section}.{key}", f"must set a parameter once "
+                                 f"(given {self._assigned[(section, key)]!r}, then {value!r}: "
+                                 f"which one is meant is ambiguous)", ParameterError)
+        self._assigned[(section, key)] = value
+        try:
+            coerced = self.classes[section].coerce_values({key: value})
+        except ParameterError as exc:  # the message already names the parameter
+            raise ParameterError(f"--set {exc}") from None
+        self.values[section][key] = (coerced[key], "--set ")
+
+    def apply(self, sections: Mapping[str, ParameterSection]) -> dict[str, ParameterSection]:
+        """Each section of `sections` with its values replaced at once, then checked.
+
+        Parameters
+        ----------
+        sections : mapping of str to ParameterSection
+            The parameters to start from, by section name.
+
+        Returns
+        -------
+        dict of str to ParameterSection
+
+        Raises
+        ------
+        ParameterError
+            On a value out of its range or breaking a rule across parameters, the message
+            prefixed with where the value it names came from.
+        """
+        result = dict(sections)
+        for section, changed in self.values.items():
+            try:
+                result[section] = dataclasses.replace(
+                    sections[section], **{k: v for k, (v, _) in changed.items()})
+            except ParameterError as exc:
+                raise ParameterError(f"{_source_of(str(exc), section, changed)}{exc}") from None
+        return result
+
+
+def _source_of(message: str, section: str, changed: Mapping[str, tuple[Any, str]]) -> str:
+    """Where the value an error `message` names came from; for a value none of them is
+    named by (a derived value), the one source of them all, else nothing."""
+    for key, (_, where) in changed.items():
+        if message.startswith(f"{section}.{key} = "):
+            return where
+    sources = {where for _, where in changed.values()}
+    return sources.pop() if len(sources) == 1 else ""

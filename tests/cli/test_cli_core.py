@@ -302,3 +302,18 @@ def test_every_json_object_has_its_warnings_list_and_text_runs_print_them_alike(
     code, _, err = run(capsys, *args)
     assert code == 0
     assert err.splitlines() == [f"regensus: warning: {w}" for w in data["warnings"]]
+
+
+def test_set_is_applied_as_a_whole_whatever_the_order(capsys):
+    """The COG inside the wheelbase is judged on the final wheelbase, in either order."""
+    first = run_json(capsys, "params", "--set", "vehicle.wheelbase_m=5",
+                     "--set", "vehicle.cog_to_front_axle_m=4")
+    second = run_json(capsys, "params", "--set", "vehicle.cog_to_front_axle_m=4",
+                      "--set", "vehicle.wheelbase_m=5")
+    assert first == second
+    assert (first["vehicle"]["wheelbase_m"], first["vehicle"]["cog_to_front_axle_m"]) == (5.0, 4.0)
+    code, out, err = run(capsys, "params", "--set", "vehicle.wheelbase_m=5",
+                         "--set", "vehicle.wheelbase_m=6")
+    assert code == 2 and out == ""
+    assert err.startswith("regensus: error: --set = 'vehicle.wheelbase_m': must set a "
+                          "parameter once (given '5', then '6'")

@@ -334,7 +334,7 @@ def common_options(func):
                   help="TOML file with a [harvester] section (default: the paper's Table 2).")
     @click.option("--set", "assignments", multiple=True, metavar="SECTION.KEY=VALUE",
                   help="Override one parameter, e.g. --set harvester.load_resistance_ohm=20 "
-                       "(repeatable, applied after the files).")
+                       "(repeatable, each parameter once; all checked together, over the files).")
     @click.option("--json", "as_json", is_flag=True, help="Print one JSON object on stdout.")
     @click.option("--out", "out", type=click.Path(), multiple=True,
                   help="Directory for CSV data and PNG plots (created if missing).")

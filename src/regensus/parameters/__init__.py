@@ -30,12 +30,12 @@ from regensus.parameters.ranges import (
     valid_range,
 )
 from regensus.parameter_input import (
+    ParameterChanges,
     ParameterSection,
     file_label,
     invalid_file,
     read_toml,
     split_assignment,
-    unknown_name,
     unknown_parameter,
 )
 
@@ -363,7 +363,9 @@ class ParameterSet:
 
         Each file may hold a ``[vehicle]`` and/or a ``[harvester]`` section; a vehicle file
         is expected to hold ``[vehicle]`` and a harvester file ``[harvester]``. Keys not
-        given keep the preset's values.
+        given keep the preset's values. Both files are applied together, then checked (a
+        rule across parameters, such as the COG inside the wheelbase, is judged on the
+        final values).
 
         Parameters
         ----------
@@ -381,17 +383,7 @@ class ParameterSet:
         ParameterError
             On an unknown key (the nearest one is suggested) or an invalid value.
         """
-        params = cls()
-        for path, expected in ((vehicle_file, "vehicle"), (harvester_file, "harvester")):
-            if path is None:
-                continue
-            data = read_toml(path, expected)
-            if expected not in data:
-                found = ", ".join(f"[{name}]" for name in sorted(data)) or "nothing"
-                raise invalid_file(f"{expected} file", path,
-                                   f"must hold a [{expected}] section (found {found})")
-            params = params.updated(data, source=file_label(expected, path))
-        return params
+        return load_parameters(vehicle_file, harvester_file)
 
     def updated(self, data: Mapping[str, Any], source: str = "") -> "ParameterSet":
         """Copy with values from a ``{"vehicle": {...}, "harvester": {...}}`` mapping.
@@ -399,7 +391,7 @@ class ParameterSet:
         Parameters
         ----------
         data : mapping
-            Section name to a mapping of keys to values.
+            Section name to a mapping of keys to values, applied together then checked.
         source : str, optional
             What the values came from (``"vehicle file v.toml"``), put before the name in
             an error message (``vehicle file v.toml, vehicle.wheel_mass_kg = -1.0: ...``);
@@ -409,28 +401,16 @@ class ParameterSet:
         -------
         ParameterSet
         """
-        vehicle, harvester = self.vehicle, self.harvester
-        for section, values in data.items():
-            where = f"{source}, " if source else ""
-            if section not in self._SECTIONS:
-                raise unknown_name(f"{where}section", section, "section", self._SECTIONS,
-                                   DataFileError)
-            if not isinstance(values, Mapping):
-                raise checks.invalid(f"{where}{section}", values,
-                                     "must be a table of key = value pairs", DataFileError)
-            try:
-                if section == "vehicle":
-                    vehicle = VehicleParameters.from_dict(values, base=vehicle)
-                else:
-                    harvester = HarvesterParameters.from_dict(values, base=harvester)
-            except ParameterError as exc:
-                if not source:
-                    raise
-                raise ParameterError(f"{where}{exc}") from None
-        return ParameterSet(vehicle, harvester)
+        changes = ParameterChanges(_SECTION_CLASSES)
+        changes.add_mapping(data, f"{source}, " if source else "")
+        return self.with_changes(changes)
 
     def with_assignments(self, assignments: list[str] | tuple[str, ...]) -> "ParameterSet":
-        """Apply ``section.key=value`` strings (the CLI's ``--set``) in order.
+        """Apply ``section.key=value`` strings (the CLI's ``--set``) as a whole.
+
+        All assignments are applied first, then checked together, so their order never
+        changes the outcome: ``vehicle.wheelbase_m=5`` and ``vehicle.cog_to_front_axle_m=4``
+        are accepted in either order. A parameter set twice is refused as ambiguous.
 
         Parameters
         ----------
@@ -440,15 +420,33 @@ class ParameterSet:
         Returns
         -------
         ParameterSet
+
+        Raises
+        ------
+        ParameterError
+            On a malformed assignment, an unknown name, a parameter set twice or an invalid
+            value (the message starts ``--set``).
         """
-        params = self
+        return self.with_changes(ParameterChanges(_SECTION_CLASSES), assignments)
+
+    def with_changes(self, changes: ParameterChanges, assignments=()) -> "ParameterSet":
+        """Copy with `changes` and then `assignments` applied at once, then checked.
+
+        Parameters
+        ----------
+        changes : ParameterChanges
+            Values already read (from files), each with where it came from.
+        assignments : sequence of str, optional
+            ``section.key=value`` strings over them; default none.
+
+        Returns
+        -------
+        ParameterSet
+        """
         for text in assignments:
-            section, key, value = parse_assignment(text)
-            try:
-                params = params.updated({section: {key: value}})
-            except ParameterError as exc:  # the message already names the parameter
-                raise ParameterError(f"--set {exc}") from None
-        return params
+            changes.add_assignment(*parse_assignment(text))
+        sections = changes.apply({"vehicle": self.vehicle, "harvester": self.harvester})
+        return ParameterSet(sections["vehicle"], sections["harvester"])
 
     def get(self, dotted: str) -> Any:
         """Value of ``section.key``.
@@ -539,17 +537,44 @@ def parse_assignment(text: str) -> tuple[str, str, str]:
 def load_parameters(vehicle_file: str | Path | None = None,
                     harvester_file: str | Path | None = None,
                     assignments: list[str] | tuple[str, ...] = ()) -> ParameterSet:
-    """Presets, then the TOML files, then the ``section.key=value`` assignments.
+    """The presets changed by the TOML files and the ``section.key=value`` assignments.
+
+    Every value is read first (a file's value, then an assignment's, replaces the preset's;
+    an assignment replaces a file's), then all are checked together on the final values,
+    so the order of the assignments never changes the outcome. A parameter assigned twice
+    is refused as ambiguous.
 
     Parameters
     ----------
     vehicle_file, harvester_file : str or path-like, optional
         TOML files (see :meth:`ParameterSet.from_toml`); default none.
     assignments : sequence of str, optional
-        ``section.key=value`` strings applied last, in order; default none.
+        ``section.key=value`` strings, over the files; default none.
 
     Returns
     -------
     ParameterSet
+
+    Raises
+    ------
+    DataFileError
+        If a file is missing, is not valid TOML, or has an unknown section.
+    ParameterError
+        On an unknown key, a parameter assigned twice or an invalid value; the message
+        names where the value came from (``vehicle file v.toml, ...``, ``--set ...``).
     """
-    return ParameterSet.from_toml(vehicle_file, harvester_file).with_assignments(assignments)
+    changes = ParameterChanges(_SECTION_CLASSES)
+    for path, expected in ((vehicle_file, "vehicle"), (harvester_file, "harvester")):
+        if path is None:
+            continue
+        data = read_toml(path, expected)
+        if expected not in data:
+            found = ", ".join(f"[{name}]" for name in sorted(data)) or "nothing"
+            raise invalid_file(f"{expected} file", path,
+                               f"must hold a [{expected}] section (found {found})")
+        changes.add_mapping(data, f"{file_label(expected, path)}, ")
+    return ParameterSet().with_changes(changes, assignments)
+
+
+#: The parameter class of each section.
+_SECTION_CLASSES = {"vehicle": VehicleParameters, "harvester": HarvesterParameters}
