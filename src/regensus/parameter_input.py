@@ -190,7 +190,8 @@ def _as_float(name: str, value: Any) -> float:
     if isinstance(value, int) and not isinstance(value, bool) and abs(value) > _LARGEST_FLOAT:
         # A TOML integer beyond float range: inf, as the same digits typed to --set give.
         value = math.inf if value > 0 else -math.inf
-    return checks.real(name, value, ParameterError)
+    # -0.0 is 0: read as 0.0 so that it is echoed (params, JSON) as 0.0.
+    return checks.real(name, value, ParameterError) + 0.0
 
 
 def unknown_parameter(section: str, key: str, known: Sequence[str], label: str = "parameter"):
@@ -255,7 +256,7 @@ class ParameterSection:
             if word in cls._KEYWORDS[key]:
                 return word
             try:
-                return float(word)
+                return float(word) + 0.0  # -0.0 read as 0.0, as _as_float does
             except ValueError:
                 allowed = " or ".join(repr(w) for w in cls._KEYWORDS[key])
                 raise ParameterError(f"{name} = {value!r}: must be a number or {allowed}") from None

@@ -317,3 +317,35 @@ def test_set_is_applied_as_a_whole_whatever_the_order(capsys):
     assert code == 2 and out == ""
     assert err.startswith("regensus: error: --set = 'vehicle.wheelbase_m': must set a "
                           "parameter once (given '5', then '6'")
+
+
+@pytest.mark.parametrize("args,echoed", [
+    (("freq", "--model", "quarter", "--fmin", "-0.0", "--fmax", "0.3", "--points", "4"),
+     {"frequency_hz": [0.0, 0.1, 0.2, 0.3]}),
+    (("freq", "--model", "quarter", "--fmin", "0.1", "--fmax", "0.7", "--points", "7"),
+     {"frequency_hz": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]}),
+    (("sine", "--model", "quarter", "--speeds", "0.1,0.2,0.3", "--amplitude", "0.03",
+      "--wavelength", "0.7", "--method", "frequency"),
+     {"speeds_m_per_s": [0.1, 0.2, 0.3], "amplitude_m": 0.03, "wavelength_m": 0.7}),
+    (("road", "--model", "quarter", "--speed", "0.1"), {"speed_m_per_s": 0.1}),
+    (("road", "--model", "quarter", "--speed", "-0.0"), {"speed_m_per_s": 0.0}),
+])
+def test_json_echoes_inputs_as_given(capsys, args, echoed):
+    """Inputs come back as typed (the shortest decimal that round-trips), never with float
+    noise (0.30000000000000004 from a linspace) or a negative zero."""
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    for key, want in echoed.items():
+        assert data[key] == want
+        assert json.dumps(data[key]) == json.dumps(want)  # -0.0 would print as -0.0
+    assert "-0.0" not in out
+
+
+def test_freq_default_grid_is_in_hundredths_and_params_read_minus_zero_as_zero(capsys):
+    f = run_json(capsys, "freq", "--model", "quarter")["frequency_hz"]
+    assert [repr(x) for x in f] == [repr(k / 100) for k in range(2501)]
+    data = run_json(capsys, "params", "--set", "vehicle.tyre_damping_n_s_per_m=-0.0",
+                    "--set", "vehicle.wheelbase_m=0.3")
+    assert json.dumps(data["vehicle"]["tyre_damping_n_s_per_m"]) == "0.0"
+    assert (data["vehicle"]["wheelbase_m"], data["vehicle"]["cog_to_front_axle_m"]) == (0.3, 0.15)

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+from fractions import Fraction
+
 import click
 import numpy as np
 
@@ -138,6 +141,23 @@ def _write_freq(out, f, results: dict, cog) -> str:
     return f"wrote CSV and PNG files to {out}"
 
 
+def _decimal_grid(grid: np.ndarray) -> np.ndarray:
+    """`grid` (a linspace from ``grid[0]`` to ``grid[-1]``), each point the float nearest its
+    exact decimal value ``a + k (b - a) / (n - 1)``, a and b the shortest decimals of the
+    ends (``--fmin``/``--fmax`` as typed): 0.3 rather than 0.30000000000000004, so the JSON
+    and CSV show the frequencies as meant. Exact whenever the scaled integers fit in a
+    double (one correctly rounded division each); otherwise `grid` as it is. -0.0 is 0.0.
+    """
+    n = grid.size
+    a, b = Fraction(repr(float(grid[0]))), Fraction(repr(float(grid[-1])))
+    scale = math.lcm(a.denominator, b.denominator)
+    low, high = int(a * scale), int(b * scale)
+    if 2 * max(abs(low), abs(high)) * (n - 1) <= 2 ** 53 and scale * (n - 1) <= 2 ** 53:
+        k = np.arange(n, dtype=float)
+        grid = (low * (n - 1) + (high - low) * k) / float(scale * (n - 1))
+    return grid + 0.0
+
+
 def _coarse_grid_warnings(models_by_name: dict, f) -> list[str]:
     """One line per distinct resonance the grid `f` cannot represent, naming the models."""
     from regensus.solvers.frequency import MAX_FREQUENCY_POINTS
@@ -186,7 +206,7 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
     from regensus.model.assembly import build_model
     from regensus.solvers.frequency import frequency_grid, power_transmissibility
 
-    f = frequency_grid(fmin, fmax, points)
+    f = _decimal_grid(frequency_grid(fmin, fmax, points))
     params = _cog_parameters(ctx, cog)
     names = models(model_name)
     if model_name == "all" and wheel is not None:
