@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from regensus.cli import main
+from regensus.errors import ParameterError, RegensusError
 from regensus.solvers.frequency import frequency_grid, power_transmissibility
 from regensus.model.assembly import build_model
 
@@ -349,3 +350,23 @@ def test_freq_default_grid_is_in_hundredths_and_params_read_minus_zero_as_zero(c
                     "--set", "vehicle.wheelbase_m=0.3")
     assert json.dumps(data["vehicle"]["tyre_damping_n_s_per_m"]) == "0.0"
     assert (data["vehicle"]["wheelbase_m"], data["vehicle"]["cog_to_front_axle_m"]) == (0.3, 0.15)
+
+
+@pytest.mark.parametrize("failure,code", [
+    (type("WriteFailed", (RegensusError, OSError), {})("out/params.csv = 'x': must be written "
+                                                       "(No space left on device)"), 1),
+    (MemoryError(), 1),
+    (ParameterError("vehicle.body_mass_kg = 0.0: must lie in [0.1, 1e+06] kg"), 2),
+])
+def test_exit_status_tells_a_refusal_from_a_failed_run(capsys, monkeypatch, tmp_path, failure, code):
+    """2 for a refused request; 1 for a run that failed once under way (a write failure, an
+    OSError-based RegensusError such as OutputError; out of memory)."""
+    import regensus.cli.frequency
+
+    def fail(*args, **kwargs):
+        raise failure
+
+    monkeypatch.setattr(regensus.cli.frequency, "_write_params", fail)
+    got, out, err = run(capsys, "params", "--out", tmp_path / "out")
+    assert got == code
+    assert out == "" and len(err.splitlines()) == 1 and err.startswith("regensus: error: ")
