@@ -21,6 +21,7 @@ def _current_umask() -> int:
 
 _UMASK = _current_umask()
 
+
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
     """Write `data` to a temporary file beside `path`, then rename it to `path`.
 
@@ -35,6 +36,12 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
     -------
     pathlib.Path
         `path`.
+
+    Raises
+    ------
+    OSError
+        The write or the rename failed (disk full, permission); the temporary file is
+        removed and the exception's ``filename`` is `path`.
     """
     target = Path(path)
     fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".part")
@@ -44,11 +51,15 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
         # mkstemp makes the file 0600; results get the usual mode under the umask.
         os.chmod(tmp, 0o666 & ~_UMASK)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError):
+            # Name the file being written (a failed write() names none, a failed rename
+            # the temporary name), so a caller's message can say which file failed.
+            exc.filename = os.fspath(target)
         raise
     return target
 

@@ -7,7 +7,7 @@ that line and exits non-zero, never a traceback.
 
 from __future__ import annotations
 
-__all__ = ["RegensusError", "ParameterError", "InputError", "DataFileError"]
+__all__ = ["RegensusError", "ParameterError", "InputError", "DataFileError", "OutputError"]
 
 
 class RegensusError(Exception):
@@ -24,3 +24,8 @@ class InputError(RegensusError, ValueError):
 
 class DataFileError(RegensusError, ValueError):
     """A data file (TOML parameters, cycle CSV) cannot be read or breaks a rule."""
+
+
+class OutputError(RegensusError, OSError):
+    """A result file or a saved realization cannot be written (disk full, permission): the
+    request was sound, the run failed once under way."""

@@ -37,7 +37,7 @@ USAGE_ERRORS = [
     (["params", "--json=1"],
      "--json = (a value): must be given without a value (a flag) (see 'regensus params --help')"),
     (["bogus"], "command = 'bogus': must be one of calibrate, cycle, figure, freq, params, "
-                "reproduce, road, sine (see 'regensus --help')"),
+                "reproduce, rerun, road, sine (see 'regensus --help')"),
     (["freq", "--fmnx", "3"], "option = '--fmnx': must be an option of 'regensus freq'; did you "
                               "mean --fmin or --fmax? (see 'regensus freq --help')"),
     (["params", "extra"], "argument = 'extra': must not be given ('regensus params' takes no "

@@ -452,7 +452,8 @@ def assert_interrupted(code: int, err: str) -> None:
     assert "Traceback" not in err
 
 
-def test_interrupt_between_figures_leaves_only_whole_files(tmp_path, monkeypatch, capsys):
+def test_interrupt_between_figures_leaves_no_file(tmp_path, monkeypatch, capsys):
+    """A run's files are all-or-nothing: interrupted after two figures, none is in place."""
     real = regensus.output.reproduce.make_figure
     made = []
 
@@ -470,10 +471,7 @@ def test_interrupt_between_figures_leaves_only_whole_files(tmp_path, monkeypatch
     assert_interrupted(code, err)
     assert len(made) == 3
     assert_no_temporary_files(out_dir)
-    names = {p.name for p in out_dir.iterdir()}
-    assert names == {f"fig{n:02d}.{ext}" for n in made[:2] for ext in ("png", "svg", "csv")}
-    for name in sorted(names):
-        assert_complete(out_dir / name)
+    assert {p.name for p in out_dir.iterdir()} == set()
 
 
 class _InterruptingOS:
@@ -530,7 +528,5 @@ def test_interrupt_inside_a_file_write_leaves_no_partial_file(tmp_path, monkeypa
     assert_interrupted(code, err)
     assert fake.count == at
     assert_no_temporary_files(out_dir)
-    present = sorted(p.name for p in out_dir.iterdir())
-    assert len(present) == at - 1, present
-    for name in present:
-        assert_complete(out_dir / name)
+    # the files written before it were staged, and the staging is removed: nothing is left
+    assert sorted(p.name for p in out_dir.iterdir()) == []

@@ -18,7 +18,8 @@ import sys
 
 import click
 
-from regensus.cli import figures, frequency, roads, sine
+from regensus.cli import figures, frequency, rerun, roads, sine
+from regensus.cli.common import RunInterrupted, remember_argv
 from regensus.cli.usage import Group, usage_line
 from regensus.errors import RegensusError
 
@@ -33,7 +34,7 @@ def cli():
 
 
 for _command in (frequency.params, frequency.freq, frequency.calibrate, sine.sine, roads.road,
-                 roads.cycle, figures.figure, figures.reproduce):
+                 roads.cycle, figures.figure, figures.reproduce, rerun.rerun):
     cli.add_command(_command)
 
 
@@ -53,6 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         for a run that failed after it started (a file it could not write, out of memory);
         130 when interrupted.
     """
+    remember_argv(sys.argv[1:] if argv is None else argv)  # for the files' provenance
     try:
         result = cli.main(args=argv, prog_name="regensus", standalone_mode=False)
     except click.exceptions.NoArgsIsHelpError as exc:
@@ -68,6 +70,9 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except KeyboardInterrupt:
         click.echo("regensus: interrupted", err=True)
+        return 130
+    except RunInterrupted as exc:  # a resumable run: what was saved, how to continue
+        click.echo(f"regensus: interrupted{': ' + str(exc) if str(exc) else ''}", err=True)
         return 130
     except RegensusError as exc:
         click.echo(f"regensus: error: {exc}", err=True)

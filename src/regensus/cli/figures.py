@@ -5,7 +5,7 @@ from __future__ import annotations
 import click
 
 from regensus import checks
-from regensus.cli.common import common_options, not_given
+from regensus.cli.common import common_options, not_given, resume_option
 
 __all__ = ["figure", "reproduce"]
 
@@ -17,6 +17,7 @@ __all__ = ["figure", "reproduce"]
 @click.option("--seed", type=int, default=1, show_default=True)
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @common_options
+@resume_option
 def figure(ctx, numbers, realizations, seed, quiet):
     """Make figures of the paper by number (7-15, 17): PNG, SVG and CSV into --out.
 
@@ -47,11 +48,15 @@ def figure(ctx, numbers, realizations, seed, quiet):
                                  "e.g. --out figures")
     bar = ctx.progress_bar(realizations, "road realizations (Fig. 17)", quiet)
     cache = StudyCache(ctx.parameters, monte_carlo=monte_carlo, progress=bar.update)
+    from regensus.output.files import staged_output
+
     written = {}
-    for number in numbers:
-        result = make_figure(number, out, cache)
-        written[str(number)] = {"png": str(result.png), "svg": str(result.svg),
-                                "csv": str(result.csv), "caption": result.caption}
+    with staged_output(out) as stage:  # all figures or none (a full disk, Ctrl-C)
+        for number in numbers:
+            result = make_figure(number, stage, cache)
+            written[str(number)] = {"png": str(out / result.png.name),
+                                    "svg": str(out / result.svg.name),
+                                    "csv": str(out / result.csv.name), "caption": result.caption}
     bar.close()
     ctx.emit({"figures": written},
              "\n".join(f"Fig. {k}: {v['png']}, {v['svg']}, {v['csv']}" for k, v in written.items()))
@@ -65,6 +70,7 @@ def figure(ctx, numbers, realizations, seed, quiet):
               help="Processes for the Monte Carlo (default: one per core).")
 @click.option("--quiet", is_flag=True, help="No progress display.")
 @common_options
+@resume_option
 def reproduce(ctx, realizations, seed, workers, quiet):
     """Run every analysis of the paper: figures (PNG, SVG, CSV), summary.json, report.html.
 
@@ -92,11 +98,16 @@ def reproduce(ctx, realizations, seed, workers, quiet):
     if ctx.out is None:
         raise not_given("--out", "must name the directory the results are written to, "
                                  "e.g. --out results")
+    from regensus.output.files import staged_output
+
     bar = ctx.progress_bar(realizations, "road realizations", quiet)
-    log = (lambda text: click.echo(text, err=True)) if bar.enabled else None
-    summary = run(ctx.out, parameters=ctx.parameters, log=log, progress=bar.update,
-                  command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}",
-                  monte_carlo=monte_carlo)
+    out = ctx.output_dir()
+    with staged_output(out) as stage:  # every file or none (a full disk, Ctrl-C)
+        log = ((lambda text: click.echo(text.replace(str(stage), str(out)), err=True))
+               if bar.enabled else None)
+        summary = run(stage, parameters=ctx.parameters, log=log, progress=bar.update,
+                      command=f"regensus reproduce --out {ctx.out} --realizations {realizations} --seed {seed}",
+                      monte_carlo=monte_carlo)
     bar.close()
     lines = [f"{c['verdict']:>14s}  {c['claim']}" for c in summary["claims"]]
     lines.append(f"results in {ctx.out}: report.html, summary.json, figNN.png/.svg/.csv")

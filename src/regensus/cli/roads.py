@@ -10,7 +10,8 @@ from __future__ import annotations
 import click
 
 from regensus import checks
-from regensus.cli.common import MODEL_OPTION, band, common_options, models, road_options
+from regensus.cli.common import (MODEL_OPTION, band, common_options, models, resume_option,
+                                 road_options)
 
 __all__ = ["cycle", "road"]
 
@@ -37,6 +38,7 @@ def _road_spec(road_class, tracks, n_min, n_max):
                    "content at this speed needs it).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @common_options
+@resume_option
 def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
          confidence, step_s, quiet):
     """Expected harvested power at constant speed on an ISO 8608 road (and a Monte Carlo
@@ -163,6 +165,7 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
               help="Simulation step [s] (default 1.25e-3).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @common_options
+@resume_option
 def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realizations, seed,
           confidence, step_s, quiet):
     """Drive the models along a driving cycle over N road realizations: cycle-averaged

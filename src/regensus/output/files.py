@@ -1,6 +1,10 @@
 """Writing results: CSV tables, JSON and figures, each written then renamed into place.
 
-A run that is interrupted never leaves a half-written file under its final name.
+A run that is interrupted never leaves a half-written file under its final name, and a
+command's several files are all-or-nothing (:func:`staged_output`): written into a staging
+directory inside the output directory and renamed into place only when every one was
+written. Inside a command the provenance record (:mod:`regensus.output.provenance`) goes
+into every JSON and CSV file.
 """
 
 from __future__ import annotations
@@ -11,15 +15,18 @@ import json
 import math
 import os
 import re
+import shutil
 import tempfile
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Mapping, Sequence
 
 import numpy as np
 
-from regensus import checks
+from regensus import atomic, checks
 from regensus.atomic import atomic_write_bytes, atomic_write_text
-from regensus.errors import InputError
+from regensus.errors import InputError, OutputError
+from regensus.output import provenance
 
 
 __all__ = [
@@ -34,7 +41,12 @@ __all__ = [
     "to_jsonable",
     "check_result",
     "is_non_negative_quantity",
+    "staged_output",
+    "STAGING_PREFIX",
 ]
+
+#: Name prefix of the staging directories :func:`staged_output` makes inside ``--out``.
+STAGING_PREFIX = ".regensus-staging-"
 
 #: Names of results that cannot be negative: a power (unit W, or W/m^2 for a power
 #: transmissibility), a variance or an RMS value.
@@ -190,7 +202,8 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment:
     columns : mapping of str to sequence
         Column name to values, all of one length; floats are written exactly (``repr``).
     header_comment : str, optional
-        Written first as ``# ...`` lines (units, provenance).
+        Written first as ``# ...`` lines (what the table is, units); inside a command the
+        provenance record follows as one ``# provenance: {...}`` line.
 
     Returns
     -------
@@ -214,11 +227,14 @@ def write_csv(path: str | Path, columns: Mapping[str, Sequence], header_comment:
     if header_comment:
         for line in header_comment.splitlines():
             buffer.write(f"# {line}\n")
+    record = provenance.current()
+    if record is not None:
+        buffer.write(f"# {provenance.comment_line(record)}\n")
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(names)
     for row in zip(*arrays):
         writer.writerow([_cell(v) for v in row])
-    return atomic_write_text(path, buffer.getvalue())
+    return _write(path, buffer.getvalue().encode("utf-8"))
 
 
 def _cell(value) -> str:
@@ -277,7 +293,8 @@ def write_json(path: str | Path, data) -> Path:
     path : str or Path
         The JSON file.
     data : object
-        Anything :func:`to_jsonable` converts.
+        Anything :func:`to_jsonable` converts. Inside a command a dict gets the
+        provenance record under the key ``provenance`` (unless it has one).
 
     Returns
     -------
@@ -290,7 +307,10 @@ def write_json(path: str | Path, data) -> Path:
         (see :func:`check_result`); nothing is written then.
     """
     check_result(data, f"JSON {Path(path).name}")
-    return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
+    record = provenance.current()
+    if record is not None and isinstance(data, Mapping) and "provenance" not in data:
+        data = {**data, "provenance": record}
+    return _write(path, (json.dumps(to_jsonable(data), indent=2) + "\n").encode("utf-8"))
 
 
 def save_figure(figure, path: str | Path, **kwargs) -> Path:
@@ -314,4 +334,92 @@ def save_figure(figure, path: str | Path, **kwargs) -> Path:
     kwargs.setdefault("dpi", 120)
     kwargs.setdefault("bbox_inches", "tight")
     figure.savefig(buffer, format=target.suffix.lstrip(".") or "png", **kwargs)
-    return atomic_write_bytes(target, buffer.getvalue())
+    return _write(target, buffer.getvalue())
+
+
+def _write(path: str | Path, data: bytes) -> Path:
+    """:func:`regensus.atomic.atomic_write_bytes`, its OSError naming `path`."""
+    try:
+        return atomic.atomic_write_bytes(path, data)
+    except OSError as exc:
+        exc.filename = os.fspath(path)
+        raise
+
+
+@contextmanager
+def staged_output(out: str | Path, name: str = "--out"):
+    """Write a command's files all-or-nothing: into a staging directory, then into `out`.
+
+    Files are written into a fresh hidden directory inside `out` (same file system, so
+    the final renames cannot run out of space). When the block ends normally each is
+    renamed into `out`, replacing a file of the same name; if a rename fails, the files
+    already moved are taken back and the replaced ones restored. When the block raises
+    (a failed write, Ctrl-C), the staging directory is removed: no new file of the run is
+    left under a final name.
+
+    Parameters
+    ----------
+    out : str or Path
+        The existing output directory.
+    name : str, optional
+        What `out` was given as, the ``NAME`` of the message; default ``"--out"``.
+
+    Yields
+    ------
+    Path
+        The staging directory to write into.
+
+    Raises
+    ------
+    OutputError
+        A write or rename failed with an ``OSError`` (disk full, permission, read-only):
+        ``--out = 'DIR': must be writable (No space left on device writing road.png);
+        nothing was written``.
+    """
+    target = Path(out)
+    try:
+        stage = Path(tempfile.mkdtemp(prefix=STAGING_PREFIX, dir=target))
+    except OSError as exc:
+        raise _not_written(name, target, exc) from None
+    try:
+        yield stage
+        _promote(stage, target)
+    except OSError as exc:
+        raise _not_written(name, target, exc) from None
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def _not_written(name: str, target: Path, exc: OSError) -> OutputError:
+    what = f" writing {Path(exc.filename).name}" if exc.filename else ""
+    reason = exc.strerror or str(exc)
+    return checks.invalid(name, target, f"must be writable ({reason}{what}); nothing was written",
+                          OutputError)
+
+
+def _promote(stage: Path, target: Path) -> None:
+    """Rename every file of `stage` into `target`, all or none."""
+    names = sorted(p.name for p in stage.iterdir() if p.is_file() and not p.name.startswith("."))
+    placed, backups = [], []
+    try:
+        for file_name in names:
+            final = target / file_name
+            if final.exists() and not final.is_dir():
+                backup = stage / f".replaced.{file_name}"
+                os.replace(final, backup)
+                backups.append((backup, final))
+            try:
+                os.replace(stage / file_name, final)
+            except OSError as exc:
+                exc.filename = str(final)
+                raise
+            placed.append(final)
+    except BaseException:
+        for final in placed:
+            with suppress(OSError):
+                os.unlink(final)
+        for backup, final in backups:
+            with suppress(OSError):
+                os.replace(backup, final)
+        raise
+

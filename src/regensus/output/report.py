@@ -7,6 +7,7 @@ import html
 from pathlib import Path
 
 from regensus.output.claims import FAILS, HOLDS, PARTLY, VERDICT_RULE
+from regensus.output import provenance
 from regensus.output.files import atomic_write_text
 
 __all__ = ["PARAMETER_READINGS", "render_report", "write_report"]
@@ -184,6 +185,10 @@ def write_report(path, parameters, figures, claims, run_info) -> Path:
     Returns
     -------
     Path
-        The written file.
+        The written file; inside a command it ends with the run's provenance record
+        (:func:`regensus.output.provenance.html_block`).
     """
-    return atomic_write_text(path, render_report(parameters, figures, claims, run_info))
+    text = render_report(parameters, figures, claims, run_info)
+    # Inside a command, the provenance record of the run (as every result file has).
+    text = text.replace("</body>", provenance.html_block(provenance.current()) + "</body>", 1)
+    return atomic_write_text(path, text)

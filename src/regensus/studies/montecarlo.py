@@ -11,21 +11,26 @@ two models' intervals overlap and how many realizations would separate them.
 
 Realization ``r`` always draws its road from ``SeedSequence(seed).spawn(N)[r]``, so a seed
 gives the same numbers on any number of workers. Work is split over processes by
-realization; each worker returns its rows and the parent puts them back in order.
+realization; each worker returns its rows and the parent puts them back in order, saving
+each into a :class:`~regensus.studies.pieces.RealizationStore` when one is in use, so an
+interrupted run continues with only the missing realizations. Workers ignore Ctrl-C; the
+parent stops them on ``KeyboardInterrupt``.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
 import multiprocessing
+import os
+import signal
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
 
 from regensus import checks
+from regensus.studies.pieces import active_store
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
            "check_confidence", "check_seed", "run_realizations", "default_workers",
@@ -295,6 +300,29 @@ def _run_block(indices_and_seeds):
     return [(r, _TASK(seq)) for r, seq in indices_and_seeds]
 
 
+def _start_worker(parent_pid: int) -> None:
+    """Initializer of a worker process: ignore Ctrl-C, die with the parent, one BLAS thread."""
+    # A Ctrl-C at the terminal reaches the whole process group; the parent alone handles
+    # it (stops the pool, says what was saved), so a worker prints no traceback.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with_parent(parent_pid)
+    _limit_threads()
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    # Linux: a SIGKILL when the parent dies (killed with -9 it cannot stop its workers),
+    # so no orphan keeps computing.
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        return
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(1)
+
+
 def _limit_threads() -> None:
     # Each worker does single-threaded BLAS: the processes already fill the cores.
     try:
@@ -305,13 +333,26 @@ def _limit_threads() -> None:
         pass
 
 
-def run_realizations(task, seed: int, n: int, workers: int | None = None, progress=None) -> list:
+def _stop_processes(processes) -> None:
+    """Terminate worker processes and wait for them (killed if they do not end)."""
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+        if process.is_alive():  # pragma: no cover - a worker stuck in C code
+            process.kill()
+            process.join()
+
+
+def run_realizations(task, seed: int, n: int, workers: int | None = None, progress=None,
+                     store=None) -> list:
     """Evaluate ``task(seed_sequence)`` for every realization, in order.
 
     Parameters
     ----------
     task : callable
-        Takes a :class:`numpy.random.SeedSequence`, returns a picklable result.
+        Takes a :class:`numpy.random.SeedSequence`, returns a picklable result (with a
+        store: a number or an array of numbers).
     seed : int
         Seed of the realizations (:func:`realization_seeds`).
     n : int
@@ -319,34 +360,75 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
     workers : int, optional
         Processes (default :func:`default_workers`); 1 runs in this process.
     progress : callable, optional
-        Called with the number of realizations done so far.
+        Called with the number of realizations done so far (those loaded from the store
+        included).
+    store : regensus.studies.pieces.RealizationStore, optional
+        Where each finished realization is saved as it finishes, and from which those saved
+        by an interrupted run are loaded instead of run again (bitwise the same numbers:
+        realization ``r`` always has seed ``r``). Default None: the store of the enclosing
+        :func:`regensus.studies.pieces.realization_store` block, if any.
+
+    Returns
+    -------
+    list
+        The results in realization order (those loaded from a store as numpy arrays).
+
+    Notes
+    -----
+    On Ctrl-C (``KeyboardInterrupt``) or an error the worker processes are terminated and
+    waited for before the exception goes on: none is left running.
     """
     global _TASK
     seeds = realization_seeds(seed, n)
-    workers = default_workers() if workers is None else max(1, int(workers))
-    workers = min(workers, n)
+    store = active_store() if store is None else store
+    pieces = store.open_run(seed, n) if store is not None else None
     results: list = [None] * n
+    if pieces is not None:
+        for r, value in pieces.load().items():
+            results[r] = value
+    todo = [r for r in range(n) if results[r] is None]
+    state = {"done": n - len(todo)}
+
+    def finished(r: int, value) -> None:
+        results[r] = value
+        if pieces is not None:
+            pieces.save(r, value)
+        state["done"] += 1
+        if progress is not None:
+            progress(state["done"])
+
+    if progress is not None and state["done"]:
+        progress(state["done"])
+    workers = default_workers() if workers is None else max(1, int(workers))
+    workers = min(workers, max(1, len(todo)))
     if workers == 1 or "fork" not in multiprocessing.get_all_start_methods():
-        for r, seq in enumerate(seeds):
-            results[r] = task(seq)
-            if progress is not None:
-                progress(r + 1)
+        for r in todo:
+            finished(r, task(seeds[r]))
         return results
     _TASK = task  # inherited by the forked workers
     try:
-        # Small blocks keep the progress display moving and the load balanced.
-        block = max(1, min(4, n // (4 * workers) or 1))
-        blocks = [[(r, seeds[r]) for r in range(i, min(n, i + block))] for i in range(0, n, block)]
-        context = multiprocessing.get_context("fork")
-        done = 0
-        with ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                                 initializer=_limit_threads) as pool:
-            for rows in pool.map(_run_block, blocks):
-                for r, value in rows:
-                    results[r] = value
-                done += len(rows)
-                if progress is not None:
-                    progress(done)
+        _run_parallel(todo, seeds, workers, finished)
     finally:
         _TASK = None
     return results
+
+
+def _run_parallel(todo: list, seeds: list, workers: int, finished) -> None:
+    """The realizations `todo` over `workers` forked processes, each passed to `finished`
+    as its block returns; on any exception the pool is stopped before it goes on."""
+    # Small blocks keep the progress display moving, the load balanced and the pieces fresh.
+    block = max(1, min(4, len(todo) // (4 * workers) or 1))
+    blocks = [[(r, seeds[r]) for r in todo[i:i + block]] for i in range(0, len(todo), block)]
+    before = set(multiprocessing.active_children())
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
+                               initializer=_start_worker, initargs=(os.getpid(),))
+    try:
+        futures = [pool.submit(_run_block, b) for b in blocks]
+        for future in as_completed(futures):
+            for r, value in future.result():
+                finished(r, value)
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        _stop_processes([p for p in multiprocessing.active_children() if p not in before])
+        raise
+    pool.shutdown(wait=True)
