@@ -13,6 +13,7 @@ import pytest
 import regensus.cli.progress
 from regensus.cli import main
 from regensus.model.assembly import build_model
+from regensus.excitation.cycles import load_cycle
 from regensus.excitation.iso8608 import RoadSpectrum
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.cycle import cycle_study
@@ -170,6 +171,23 @@ def test_cycle_text_and_out(capsys, cycle_csv, tmp_path):
     assert len(rows) == 3 and all(float(x) > 0 for x in rows[1][1:])
 
 
+def test_cycle_trace_csv_drives_the_same_cycle_again(capsys, tmp_path):
+    """cycle --out writes the trace driven; --cycle cycle_trace.csv (its '#' lines and all)
+    drives it again with the same numbers as the built-in cycle."""
+    args = ("cycle", "--model", "half", "--realizations", "2", "--n-max", "0.5", "--step",
+            "0.005", "--seed", "3")
+    code, out, err = run(capsys, *args, "--cycle", "NEDC", "--quiet", "--out", tmp_path / "a")
+    assert code == 0, err
+    trace = tmp_path / "a" / "cycle_trace.csv"
+    assert trace.read_text().startswith("# cycle NEDC as driven")
+    first = json.loads((tmp_path / "a" / "cycle.json").read_text())
+    again = run_json(capsys, *args, "--cycle", trace)
+    assert (first["cycle"], again["cycle"]) == ("NEDC", "cycle_trace")
+    names = {"cycle", "provenance"}  # the file's record of the run that wrote it
+    assert {k: v for k, v in again.items() if k not in names} == \
+        {k: v for k, v in first.items() if k not in names}
+
+
 # --------------------------------------------------------------------------------------------
 # figure
 # --------------------------------------------------------------------------------------------
@@ -194,6 +212,13 @@ def test_figure_15_files(capsys, tmp_path):
     assert len(body) == sum(counts.values())
     speeds = np.array([float(r[2]) for r in body])
     assert np.all(speeds >= 0) and speeds.max() == pytest.approx(120 / 3.6, rel=1e-12)
+    # One cycle's rows (with the '#' lines and the header) are a cycle file of that cycle;
+    # the whole file is not one (the times start again at each cycle).
+    lines = (out_dir / "fig15.csv").read_text().splitlines(keepends=True)
+    one = [ln for ln in lines if ln.startswith(("#", "cycle,", "HWFET,"))]
+    (tmp_path / "hwfet_rows.csv").write_text("".join(one))
+    assert np.array_equal(load_cycle(tmp_path / "hwfet_rows.csv").speed_m_per_s,
+                          load_cycle("HWFET").speed_m_per_s)
 
 
 # --------------------------------------------------------------------------------------------

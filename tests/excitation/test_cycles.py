@@ -324,3 +324,17 @@ def test_csv_missing_file(tmp_path):
         load_cycle(str(path))
     with pytest.raises(DataFileError, match="directory"):
         DrivingCycle.from_csv(tmp_path)
+
+
+def test_csv_comment_lines_are_skipped_anywhere_and_line_numbers_kept(tmp_path):
+    """regensus's own CSV files start with '#' lines (what the table is, its provenance);
+    a comment's quotes and commas are not read as CSV."""
+    text = ('# a cycle, "quoted, with a comma\n# provenance: {"command": "regensus cycle"}\n'
+            "time_s,speed_m_per_s\n# between the header and the rows, 1, 2\n0,0\n  # indented\n"
+            "3,5\n25,5\n28,0\n#\n")
+    cycle = DrivingCycle.from_csv(_write(tmp_path, text))
+    assert np.array_equal(cycle.time_s, [0.0, 3.0, 25.0, 28.0])
+    assert np.array_equal(cycle.speed_m_per_s, [0.0, 5.0, 5.0, 0.0])
+    bad = _write(tmp_path, "# one\n# two\ntime_s,speed_m_per_s\n0,0\n# three\n3,x\n", name="bad.csv")
+    with pytest.raises(DataFileError, match=r"bad\.csv, line 6, speed_m_per_s = 'x': must be a number"):
+        DrivingCycle.from_csv(bad)

@@ -239,7 +239,8 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
 
 
 def _write_cycle_files(out, study, data: dict, seed: int) -> str:
-    """cycle.json, cycle_realizations.csv and cycle.png into `out`; the line saying so."""
+    """cycle.json, cycle_realizations.csv, cycle_trace.csv and cycle.png into `out`; the line
+    saying so."""
     from regensus.output import plots
     from regensus.output.files import save_figure, write_csv, write_json
 
@@ -254,8 +255,15 @@ def _write_cycle_files(out, study, data: dict, seed: int) -> str:
     write_csv(out / "cycle_realizations.csv", columns,
               f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
               f"per realization (model's own total)")
+    cyc = study.cycles[name]
+    # The samples driven (linear in between), readable back: --cycle cycle_trace.csv drives
+    # the same trace and gives the same numbers.
+    write_csv(out / "cycle_trace.csv", {"time_s": cyc.time_s, "speed_m_per_s": cyc.speed_m_per_s},
+              f"cycle {name} as driven: speed [m/s] at the sample times [s], linear in between "
+              f"({cyc.duration_s:g} s, {cyc.distance_m:g} m); regensus cycle --cycle "
+              f"cycle_trace.csv drives it again")
     fig = plots.plot_realizations([study.cases[(letter, name, m)] for m in study.model_names],
                                   title=f"{name}, class {letter}")
     save_figure(fig, out / "cycle.png")
     plots.close(fig)
-    return f"wrote cycle.json, cycle_realizations.csv and cycle.png to {out}"
+    return f"wrote cycle.json, cycle_realizations.csv, cycle_trace.csv and cycle.png to {out}"

@@ -16,7 +16,8 @@ turns them into :class:`~regensus.excitation.cycles.DrivingCycle` objects.
     The 10-minute hot soak between the two is not driven and is not counted (1874 s).
 
 User cycles are CSV files with a header row, a ``time_s`` column and one of
-``speed_m_per_s`` or ``speed_km_per_h`` (:func:`read_cycle_csv`).
+``speed_m_per_s`` or ``speed_km_per_h``, ``#`` comment lines allowed anywhere
+(:func:`read_cycle_csv`).
 """
 
 from __future__ import annotations
@@ -206,7 +207,8 @@ def read_cycle_csv(path: Path, label: str | None = None) -> tuple[np.ndarray, np
 
     The file has a header row, then one row per sample. Required columns: ``time_s`` [s]
     and exactly one of ``speed_m_per_s`` [m/s] or ``speed_km_per_h`` [km/h] (converted to
-    m/s). Other columns are ignored; blank lines are skipped.
+    m/s). Other columns are ignored; blank lines and comment lines (starting with ``#``,
+    anywhere: regensus's own CSV files begin with ``#`` lines describing them) are skipped.
 
     Parameters
     ----------
@@ -274,12 +276,16 @@ def _too_fast_rule(column: str) -> str:
 
 
 class _CsvRows:
-    """The rows of CSV text; a :class:`csv.Error` (a field over the size limit, a stray
-    quote) is raised as the file's one-line error naming the line and its start."""
+    """The rows of CSV text, comment lines (``#`` first) read as blank ones; a
+    :class:`csv.Error` (a field over the size limit, a stray quote) is raised as the file's
+    one-line error naming the line and its start."""
 
     def __init__(self, text: str, fail):
         self._lines = text.splitlines(keepends=True)
-        self._reader = csv.reader(self._lines)
+        # A comment line is read as a blank one (skipped, the line numbers kept): read as CSV,
+        # a quote or comma in its text could open a field or shift the columns.
+        self._reader = csv.reader("\n" if line.lstrip().startswith("#") else line
+                                  for line in self._lines)
         self._fail = fail
 
     @property
