@@ -13,6 +13,7 @@ import pytest
 
 from regensus.cli import main
 from regensus.errors import ParameterError, RegensusError
+from regensus.parameters import ParameterSet
 from regensus.solvers.frequency import frequency_grid, power_transmissibility
 from regensus.model.assembly import build_model
 
@@ -46,6 +47,33 @@ def test_params_json(capsys):
     assert quarter["natural_frequency_hz"] == pytest.approx([1.333, 8.607], abs=2e-3)
     assert quarter["real_poles_1_per_s"] == pytest.approx([-20.0 / 9.4e-5], rel=1e-6)
     assert len(data["modes"]["full"]["natural_frequency_hz"]) == 7
+
+
+def test_params_shows_the_valid_range_the_parameters_are_checked_against(capsys):
+    """Every parameter's range is shown (JSON valid_ranges, and in the text), and it is the
+    range the checks apply: its ends accepted (unless open), just beyond them refused."""
+    data = run_json(capsys, "params", "--set", "vehicle.wheelbase_m=2.5")
+    ranges = data["valid_ranges"]
+    keys = {f"{s}.{k}" for s in ("vehicle", "harvester") for k in data[s]}
+    assert keys <= set(ranges)
+    assert ranges["vehicle.body_mass_kg"] == {"min": 0.1, "max": 1e6, "min_open": False,
+                                              "max_open": False, "unit": "kg",
+                                              "why": "a bench rig to a 1000 t load"}
+    assert "unit" not in ranges["harvester.gear_ratio"]  # a ratio has none
+    assert (ranges["vehicle.cog_to_front_axle_m"]["max"],
+            ranges["vehicle.cog_to_front_axle_m"]["max_open"]) == (2.5, True)  # the wheelbase
+    base = ParameterSet().with_assignments(["vehicle.wheelbase_m=2.5"])
+    for dotted in sorted(keys):
+        r = ranges[dotted]
+        for end, is_open, outward in ((r["min"], r["min_open"], -1), (r["max"], r["max_open"], 1)):
+            beyond = end * (1 + outward * 1e-9) if end else outward * 1e-9
+            with pytest.raises(ParameterError):
+                base.with_assignments([f"{dotted}={beyond!r}"])
+            if not is_open:
+                assert base.with_assignments([f"{dotted}={end!r}"]).get(dotted) == end
+    code, out, err = run(capsys, "params")
+    line = next(ln for ln in out.splitlines() if ln.split()[:1] == ["gear_ratio"])
+    assert line.split()[1:3] == ["22.6", "[0.1,"] and "(real gear trains, with margin)" in line
 
 
 def test_params_set_and_text(capsys, tmp_path):

@@ -39,13 +39,42 @@ def _modes(parameters) -> dict:
     return modal
 
 
+def _valid_ranges(parameters) -> dict:
+    """Each parameter's and derived value's valid range, by ``section.key``: ``min``,
+    ``max``, ``min_open``, ``max_open``, ``unit`` (when it has one) and ``why``."""
+    from regensus.parameters import DERIVED_RANGES, VALID_RANGES
+
+    ranges = {}
+    for dotted, r in {**VALID_RANGES, **DERIVED_RANGES}.items():
+        ranges[dotted] = {"min": r.low, "max": r.high, "min_open": r.low_open,
+                          "max_open": False, **({"unit": r.unit} if r.unit else {}),
+                          "why": r.reason}
+    vehicle = parameters.vehicle
+    for key, span, between, name in (("cog_to_front_axle_m", vehicle.wheelbase_m, "axles",
+                                      "wheelbase_m"),
+                                     ("cog_to_left_track_m", vehicle.track_width_m, "tracks",
+                                      "track_width_m")):
+        ranges[f"vehicle.{key}"] = {"min": 0.0, "max": span, "min_open": True, "max_open": True,
+                                    "unit": "m", "why": f"the centre of gravity strictly between "
+                                    f"the {between}: 0 < it < vehicle.{name}"}
+    return ranges
+
+
+def _range_text(r: dict) -> str:
+    """``[0.1, 1e+06] kg (why)``, a bracket round for an open end."""
+    unit = f" {r['unit']}" if "unit" in r else ""
+    return (f"{'(' if r['min_open'] else '['}{r['min']:g}, {r['max']:g}"
+            f"{')' if r['max_open'] else ']'}{unit} ({r['why']})")
+
+
 def _params_text(data: dict) -> list[str]:
     lines = []
     for section in _PARAMETER_SECTIONS:
-        lines.append(f"[{section}]")
+        lines.append(f"[{section}]  value, valid range (why)")
         for key, value in data[section].items():
             shown = f"{value:.6g}" if isinstance(value, float) else f"{value}"
-            lines.append(f"  {key:34s} {shown}")
+            r = data["valid_ranges"].get(f"{section}.{key}")
+            lines.append((f"  {key:34s} {shown:12s}" + (f" {_range_text(r)}" if r else "")).rstrip())
     lines.append("[modes]  natural frequency [Hz] (damping ratio, dominant freedom)")
     for name, m in data["modes"].items():
         parts = [f"{f:.3f} ({z:.3f}, {d})" for f, z, d in
@@ -82,6 +111,7 @@ def params(ctx):
         The common options.
     """
     data = ctx.parameters.to_dict()
+    data["valid_ranges"] = _valid_ranges(ctx.parameters)
     data["modes"] = _modes(ctx.parameters)
     ctx.finish(data, _params_text(data), lambda out: _write_params(out, data))
 
