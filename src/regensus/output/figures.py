@@ -69,6 +69,18 @@ class StudyCache:
         # else here keeps a bad value from surfacing only when Fig. 17 runs.
         if not isinstance(self.monte_carlo, MonteCarloSpec):
             raise checks.invalid("monte_carlo", self.monte_carlo, "must be a MonteCarloSpec")
+        self.check_work()
+
+    def check_work(self) -> None:
+        """Refuse Fig. 17's Monte Carlo run beyond the work limits
+        (:mod:`regensus.studies.workload`) before any figure is made: its set-up's estimate,
+        arithmetic only. (The sine study at the paper's 7 speeds fits at every wavelength.)"""
+        from regensus.studies.cycle import PAPER_DRIVES, PAPER_ROADS
+        from regensus.studies.drive import DriveSetup, build_models
+
+        models = build_models(MODEL_NAMES, self.parameters)
+        DriveSetup(PAPER_ROADS[0], PAPER_DRIVES, models, self.parameters).check_work(
+            self.monte_carlo)
 
     def get(self, key, build):
         """The result stored under `key`, built by calling `build()` the first time.

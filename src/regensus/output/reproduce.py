@@ -72,7 +72,10 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
 
     Every setting is checked before anything is written: the Monte Carlo settings become
     one :class:`~regensus.studies.specs.MonteCarloSpec` first thing (so ``workers=0`` or
-    ``seed=-1`` fails with one line naming the field and leaves `out` untouched).
+    ``seed=-1`` fails with one line naming the field and leaves `out` untouched), and the
+    work of Fig. 17 is estimated and refused beyond the work limits
+    (:mod:`regensus.studies.workload`) before `out` is made, saying how many realizations
+    would fit.
 
     Parameters
     ----------
@@ -109,14 +112,16 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
     Raises
     ------
     regensus.errors.InputError
-        A setting breaks its rule (nothing is written then).
+        A setting breaks its rule, or the work is beyond the limits (nothing is written
+        then).
     """
     spec = _monte_carlo_spec(monte_carlo, realizations, seed, workers)
     if parameters is not None and not isinstance(parameters, ParameterSet):
         raise checks.invalid("parameters", parameters, "must be a ParameterSet")
     params = parameters if parameters is not None else ParameterSet()
-    directory = prepare_output_dir(out)
+    # The cache refuses work beyond the limits (Fig. 17's realizations): before `out` is made.
     cache = StudyCache(params, monte_carlo=spec, progress=progress)
+    directory = prepare_output_dir(out)
     say = log if log is not None else (lambda text: None)
     started = time.monotonic()
     outputs = _make_figures(directory, cache, say)

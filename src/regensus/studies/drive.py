@@ -21,6 +21,10 @@ driving cycle, so it is done once, here (:class:`DriveSetup`):
   (:class:`~regensus.solvers.timedomain.TimeDomainSimulator`);
 * per realization: the seeded road, then every drive and model from static equilibrium on
   the road (standing on it at t = 0, not dropped onto it);
+* before any of that is built or run, the work estimate of the whole Monte Carlo run and
+  its refusal beyond the work limits, naming the realizations, workers, duration or step
+  that would fit (:mod:`regensus.studies.workload`); default workers are cut to those whose
+  memory fits;
 * the realizations over the Monte Carlo spec's workers, with ``progress(done, total)``.
 """
 
@@ -36,12 +40,15 @@ from regensus import checks
 from regensus.excitation.cycles import DrivingCycle
 from regensus.excitation.profiles import RoadProfile, generate_road
 from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
+from regensus.errors import InputError
 from regensus.limits import check_sample_count
 from regensus.model.assembly import SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.solvers.timedomain import TimeDomainResult, TimeDomainSimulator
-from regensus.studies.montecarlo import run_realizations
+from regensus.studies.montecarlo import default_workers, run_realizations
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
+from regensus.studies.workload import (WorkEstimate, check_drive_work, drive_work,
+                                       drives_too_long, road_fft_points, three_digits)
 
 __all__ = [
     "DEFAULT_CYCLE_STEP_S",
@@ -136,12 +143,6 @@ def slowest_time_constant_s(models: Sequence[SuspensionModel]) -> tuple[float, s
     return max(taus, key=lambda item: item[0])
 
 
-def _three_digits(x: float, up: bool) -> float:
-    """`x` rounded up (or down) to three significant digits, so the printed bound holds."""
-    scale = 10.0 ** (math.floor(math.log10(x)) - 2)
-    return (math.ceil(x / scale - 1e-9) if up else math.floor(x / scale + 1e-9)) * scale
-
-
 def check_long_enough(name: str, value, duration_s: float,
                       models: Sequence[SuspensionModel]) -> None:
     """Refuse a time shorter than :data:`MIN_TIME_CONSTANTS` slowest time constants.
@@ -166,7 +167,7 @@ def check_long_enough(name: str, value, duration_s: float,
     shortest = MIN_TIME_CONSTANTS * tau
     if duration_s < shortest:
         lasts = "" if name == "duration_s" else f"; it lasts {duration_s:g} s"
-        raise checks.invalid(name, value, f"must last >= {_three_digits(shortest, True):g} s "
+        raise checks.invalid(name, value, f"must last >= {three_digits(shortest, True):g} s "
                              f"({MIN_TIME_CONSTANTS} time constants of the slowest mode, "
                              f"{tau:.3g} s in model {model_name}{lasts})")
 
@@ -194,7 +195,7 @@ def check_transient_tolerance(tolerance: float) -> float:
     largest = math.exp(-MIN_TIME_CONSTANTS)
     if tolerance > largest:
         raise checks.invalid("transient_tolerance", tolerance,
-                             f"must be <= {_three_digits(largest, False):g} (a skipped start "
+                             f"must be <= {three_digits(largest, False):g} (a skipped start "
                              f"transient of at least {MIN_TIME_CONSTANTS} time constants of "
                              f"the slowest mode)")
     return tolerance
@@ -419,13 +420,32 @@ class DriveSetup:
             for model in self.models:
                 check_step_resolves(model, drive.step_s,
                                     drive.max_speed_m_per_s * road.n_max_cycles_per_m)
-        self.samplers = tuple(DriveSampler(d.time_s, d.speed, road.spacing_m, self.n_points,
-                                           start_m=wheelbase) for d in self.drives)
+        self.wheelbase_m = wheelbase
+        # Built on first use (:meth:`monte_carlo` builds them after its work check, before
+        # the workers start), so a set-up costs only its time grids until then.
+        self._samplers: tuple | None = None
         self._simulators: dict[tuple[int, float], TimeDomainSimulator] = {}
+
+    @property
+    def samplers(self) -> tuple:
+        """The wheel-position sampler of each drive (:class:`DriveSampler`), built once."""
+        if self._samplers is None:
+            self._samplers = tuple(DriveSampler(d.time_s, d.speed, self.road.spacing_m,
+                                                self.n_points, start_m=self.wheelbase_m)
+                                   for d in self.drives)
+        return self._samplers
+
+    def _build(self) -> None:
+        """Every sampler and simulator of the runs."""
         for drive in self.drives:
-            for j, model in enumerate(self.models):
-                if (j, drive.step_s) not in self._simulators:
-                    self._simulators[(j, drive.step_s)] = TimeDomainSimulator(model, drive.step_s)
+            for j in range(len(self.models)):
+                self._simulator(j, drive.step_s)
+        self.samplers  # noqa: B018 - the property builds them
+
+    def _simulator(self, j: int, step_s: float) -> TimeDomainSimulator:
+        if (j, step_s) not in self._simulators:
+            self._simulators[(j, step_s)] = TimeDomainSimulator(self.models[j], step_s)
+        return self._simulators[(j, step_s)]
 
     def road_realization(self, seed: np.random.SeedSequence) -> RoadProfile:
         """The road of one realization, long enough for every drive.
@@ -466,7 +486,7 @@ class DriveSetup:
             row = []
             for j, model in enumerate(self.models):
                 inputs = sampler.inputs(model, road, evaluated, reuse_buffers=True)
-                run = self._simulators[(j, drive.step_s)].run(
+                run = self._simulator(j, drive.step_s).run(
                     inputs, x0="equilibrium", averaging_start_s=drive.averaging_start_s,
                     keep_series=False, harvest_windows_s=drive.stop_windows_s)
                 row.append(measure(run))
@@ -492,6 +512,7 @@ class DriveSetup:
         -------
         numpy.ndarray, shape (realizations, n_drives, n_models, n_measured)
         """
+        work = self.check_work(monte_carlo)  # before any road, wheel input or simulation
         n = monte_carlo.realizations
         done = None
         if progress is not None:
@@ -500,6 +521,74 @@ class DriveSetup:
             def done(k: int) -> None:
                 progress(k, n)
 
+        self._build()  # here, after the check, so the forked workers share them
         rows = run_realizations(lambda seed: self.realization(seed, measure), monte_carlo.seed,
-                                n, monte_carlo.workers, done)
+                                n, work.workers, done)
         return np.array(rows)
+
+    def work(self, realizations: int, workers: int, samples_fraction: float = 1.0,
+             road_fraction: float = 1.0) -> WorkEstimate:
+        """The estimated work of `realizations` over `workers` processes
+        (:func:`~regensus.studies.workload.drive_work`).
+
+        Parameters
+        ----------
+        realizations : int
+            Road realizations.
+        workers : int
+            Worker processes.
+        samples_fraction : float, optional
+            Every drive cut to this fraction of its samples (a coarser step); default 1.
+        road_fraction : float, optional
+            Every drive's distance cut to this fraction (a shorter drive); default 1.
+
+        Returns
+        -------
+        WorkEstimate
+        """
+        road = self.road
+        n_points = self.n_points
+        if road_fraction != 1.0:
+            length = (road_fraction * max(d.distance_m for d in self.drives) + self.wheelbase_m
+                      + ROAD_MARGIN_M)
+            n_points = int(math.ceil(length / road.spacing_m)) + 1
+        fft = road_fft_points(n_points, road.spacing_m, road.n_min_cycles_per_m)
+        positions = {c.behind_front_axle_m for m in self.models for c in m.corners}
+        what = "cycle study" if any(d.cycle is not None for d in self.drives) else "road study"
+        return drive_work(what, [math.ceil(samples_fraction * d.time_s.size) for d in self.drives],
+                          [m.n_corners for m in self.models], len(positions), fft * road.tracks,
+                          realizations, workers, results_per_realization=2 * len(self.drives)
+                          * len(self.models))
+
+    def check_work(self, monte_carlo: MonteCarloSpec) -> WorkEstimate:
+        """Refuse a Monte Carlo run beyond the work limits (:mod:`regensus.studies.workload`),
+        naming what would fit; default workers are cut to those whose memory fits.
+
+        Parameters
+        ----------
+        monte_carlo : MonteCarloSpec
+            Realizations and workers.
+
+        Returns
+        -------
+        WorkEstimate
+            The estimate, with the workers the run uses.
+        """
+        return check_drive_work(self.work, monte_carlo.realizations, monte_carlo.workers,
+                                default_workers(), self._too_long)
+
+    def _too_long(self, workers: int) -> Exception:
+        """The error of drives too long for 2 realizations on `workers`, naming what fits."""
+        return drives_too_long(lambda f, g: self.work(2, workers, f, g), self.drives, self.road,
+                               self.n_points, self._resolves)
+
+    def _resolves(self, step_s: float) -> bool:
+        """Whether every drive at `step_s` passes the step check for every model."""
+        try:
+            for drive in self.drives:
+                for model in self.models:
+                    check_step_resolves(model, step_s,
+                                        drive.max_speed_m_per_s * self.road.n_max_cycles_per_m)
+        except InputError:
+            return False
+        return True

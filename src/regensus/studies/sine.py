@@ -32,12 +32,14 @@ from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, SuspensionModel,
 from regensus.parameters import ParameterSet
 from regensus.excitation.sine_road import SineRoad
 from regensus.excitation.speed import check_speed
-from regensus.limits import check_sample_count
+from regensus.limits import MAX_SPEEDS, check_sample_count
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 from regensus.studies.drive import check_transient_tolerance, transient_time_s
+from regensus.studies.workload import WorkEstimate, check_sine_work, sine_work
 
-__all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "PAPER_SPEEDS_M_PER_S"]
+__all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "sine_time_work",
+           "PAPER_SPEEDS_M_PER_S"]
 
 #: The speeds of the paper's Fig. 10 [m/s].
 PAPER_SPEEDS_M_PER_S = (1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
@@ -107,6 +109,9 @@ def _check(speeds, amplitude_m, wavelength_m, method):
         raise checks.invalid("speeds_m_per_s", speeds, "must be numbers [m/s]") from None
     if v.ndim != 1 or v.size == 0:
         raise checks.invalid("speeds_m_per_s", speeds, "must hold at least one speed [m/s]")
+    if v.size > MAX_SPEEDS:
+        raise checks.invalid("speeds_m_per_s", speeds, f"must hold at most {MAX_SPEEDS:,} "
+                             f"speeds (it holds {v.size:,})")
     # Each speed in [0, 150] m/s, as every constant speed (excitation.speed.check_speed).
     v = np.array([check_speed(f"speeds_m_per_s[{k}]", float(x)) for k, x in enumerate(v)])
     checks.positive("amplitude_m", amplitude_m, unit="m")
@@ -160,6 +165,11 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     names = (models,) if isinstance(models, str) else tuple(models)
     params = parameters if parameters is not None else ParameterSet()
     road = SineRoad(amplitude_m, wavelength_m)
+    built = {name: build_model(name, params) for name in names}
+    transients = {name: transient_time_s(m, transient_tolerance) for name, m in built.items()}
+    if method == "time":  # sized and refused beyond the limits before anything is simulated
+        sine_time_work(list(built.values()), road, speeds_m_per_s, list(transients.values()),
+                       samples_per_period, averaging_periods)
     total = len(names) * v.size
     cases_done = 0
 
@@ -171,11 +181,10 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
 
     if progress is not None:
         progress(0, total)
-    results, transients = {}, {}
+    results = {}
     averaging = None
     for name in names:
-        model = build_model(name, params)
-        transients[name] = transient_time_s(model, transient_tolerance)
+        model = built[name]
         if method == "frequency":
             per_rsa, imbalance = _frequency_method(model, road, v, case_done), None
         else:
@@ -223,8 +232,6 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
         step, n_window = _time_grid(speed / road.wavelength_m, samples_per_period,
                                     averaging_periods)
         n_settle = math.ceil(settle_s / step)
-        check_sample_count(n_settle + n_window + 1,
-                           f"sine road at {speed:g} m/s, wavelength {road.wavelength_m:g} m")
         time_s = step * np.arange(n_settle + n_window + 1)
         if step not in simulators:
             simulators[step] = TimeDomainSimulator(model, step)
@@ -235,6 +242,65 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
         averaging[k] = n_window * step
         case_done()
     return per_rsa, imbalance, averaging
+
+
+def sine_time_work(models: Sequence[SuspensionModel], road: SineRoad, speeds_m_per_s,
+                   transients_s: Sequence[float], samples_per_period: int = 200,
+                   averaging_periods: int = 20) -> WorkEstimate:
+    """The work of the time method, refused beyond the work limits before any simulation.
+
+    Each (model, speed) case is one run of the transient and whole road periods
+    (:func:`sine_speed_study`); a case beyond :data:`~regensus.limits.MAX_SAMPLES` samples
+    is refused on its own, and the whole study beyond the limits of
+    :mod:`regensus.studies.workload` with the number of first speeds that fit.
+
+    Parameters
+    ----------
+    models : sequence of SuspensionModel
+        The models.
+    road : SineRoad
+        The sine road.
+    speeds_m_per_s : array_like
+        The speeds [m/s].
+    transients_s : sequence of float
+        Each model's start transient [s].
+    samples_per_period, averaging_periods : int, optional
+        As in :func:`sine_speed_study`; default 200 and 20.
+
+    Returns
+    -------
+    WorkEstimate
+        The estimate, when the study fits.
+
+    Raises
+    ------
+    regensus.errors.InputError
+        A case or the whole study beyond the limits.
+    """
+    speeds = np.atleast_1d(np.asarray(speeds_m_per_s, dtype=float))
+    samples = np.zeros((len(models), speeds.size), dtype=np.int64)
+    for k, speed in enumerate(speeds):
+        step, n_window = _time_grid(speed / road.wavelength_m, samples_per_period,
+                                    averaging_periods)
+        for j, settle in enumerate(transients_s):
+            samples[j, k] = check_sample_count(
+                math.ceil(settle / step) + n_window + 1,
+                f"sine road at {speed:g} m/s, wavelength {road.wavelength_m:g} m")
+    corners = [m.n_corners for m in models]
+
+    def work(first: int) -> WorkEstimate:
+        return sine_work([int(n) for row in samples[:, :first] for n in row],
+                         [c for c in corners for _ in range(first)])
+
+    whole = work(speeds.size)
+    fitting = 0
+    if not whole.fits:
+        low, high = 0, speeds.size  # work(low) fits, work(high) does not
+        while high - low > 1:
+            mid = (low + high) // 2
+            low, high = (mid, high) if work(mid).fits else (low, mid)
+        fitting = low
+    return check_sine_work(whole, speeds_m_per_s, fitting)
 
 
 def _time_grid(f: float, samples_per_period: int, averaging_periods: int) -> tuple[float, int]:
