@@ -94,4 +94,5 @@ def test_calibrate_a_parameter_that_does_not_move_the_peak(capsys):
                          "vehicle.wheelbase_m")
     assert code != 0 and out == ""
     (line,) = err.splitlines()
-    assert "parameter = 'vehicle.wheelbase_m': does not move the quarter model's main peak" in line
+    assert line.startswith("regensus: error: parameter = 'vehicle.wheelbase_m': must be a "
+                           "parameter that moves the peak; it does not move the quarter model's main peak")

@@ -459,7 +459,7 @@ def test_calibrate_half_model():
     (dict(target_peak_hz=float("nan")), InputError, r"\(0, 25\)"),
     (dict(target_peak_hz=20.0), InputError, "moves the quarter model's main peak only between"),
     (dict(target_peak_hz=8.6, parameter="harvester.flywheel"), ParameterError, "flywheel_inertia_kg_m2"),
-    (dict(target_peak_hz=8.6, parameter="vehicle.cog_to_front_axle_m"), InputError, "positive numeric"),
+    (dict(target_peak_hz=8.6, parameter="vehicle.cog_to_front_axle_m"), InputError, "must have a number > 0"),
 ])
 def test_calibrate_errors(kwargs, error, match):
     with pytest.raises(error, match=match):

@@ -11,6 +11,12 @@ the parameter's whole range, subdivides wherever the peak moves by more than
 :data:`RESOLUTION_HZ` between neighbouring samples (down to :data:`JUMP_WIDTH` on the log
 scale, where a remaining step is a jump between modes), and solves in every stretch that
 crosses the target; a crossing at a jump is not a solution.
+
+The range searched never leaves the parameter's documented valid range
+(:mod:`regensus.parameters.ranges`): the bracket value / span to value x span is clipped
+to it, so no value the rest of the package would refuse is tried or returned. A target the
+clipped range does not reach is refused, and when the peak is nearest the target at an end
+of the valid range the message says that reaching it would need a value outside the range.
 """
 
 from __future__ import annotations
@@ -26,6 +32,7 @@ from regensus.errors import InputError, RegensusError
 from regensus.solvers.frequency import main_power_peak
 from regensus.model.assembly import build_model
 from regensus.parameters import ParameterSet, split_dotted
+from regensus.parameters.ranges import VALID_RANGES, ValidRange
 
 __all__ = ["CalibrationResult", "PeakJump", "main_peak_hz", "calibrate_peak"]
 
@@ -164,20 +171,23 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
         If the target is not a finite positive frequency below 25 Hz, the parameter does
         not move the main peak, or no value in the range puts the peak at the target.
     """
-    if not math.isfinite(target_peak_hz) or not 0 < target_peak_hz < 25.0:
-        raise InputError(f"target_peak_hz = {target_peak_hz!r}: must lie in (0, 25) Hz")
+    target_peak_hz = checks.in_interval("target_peak_hz", target_peak_hz, 0.0, 25.0,
+                                        closed="neither", unit="Hz")
     span = checks.finite("span", span)
     if span <= 1:
         raise checks.invalid("span", span, "must be a finite number > 1")
     samples = checks.integer("samples", samples, minimum=3, maximum=10_000)
     params = parameters if parameters is not None else ParameterSet()
     initial = params.get(parameter)
-    if not isinstance(initial, (int, float)) or isinstance(initial, bool) or initial <= 0:
-        raise InputError(f"parameter {parameter} = {initial!r}: calibration needs a positive "
-                         f"numeric parameter")
+    if not isinstance(initial, (int, float)) or isinstance(initial, bool) or not initial > 0:
+        raise checks.invalid("parameter", parameter,
+                             f"must have a number > 0 as its value, the start of the log-scale "
+                             f"search (it is {checks.format_value(initial)}; give one with "
+                             f"--set {parameter}=VALUE)")
     search = _PeakSearch(model_name, parameter, params, float(target_peak_hz),
                          max(tolerance_hz, ACCEPT_HZ))
-    search.explore(np.linspace(math.log(initial / span), math.log(initial * span), samples))
+    low, high = search.bracket(float(initial), span)
+    search.explore(np.linspace(math.log(low), math.log(high), samples))
     if not search.solutions:
         raise search.failure()
     log_initial = math.log(initial)
@@ -202,15 +212,36 @@ class _PeakSearch:
         self.stretches: list[tuple[float, float]] = []  # (lowest, highest) peak per stretch
         self.peaks: list[float] = []
         self.valid: list[float] = []  # log values that gave a peak
+        self.limits: ValidRange | None = VALID_RANGES.get(parameter)
+        self.clipped = (False, False)  # (low end, high end) stopped by the valid range
+        self.ends: tuple[float, float] | None = None  # the bracket searched
+        self.refusal = ""  # why the last value refused was refused
+
+    def bracket(self, initial: float, span: float) -> tuple[float, float]:
+        """[initial / span, initial x span], clipped to the parameter's valid range."""
+        low, high = initial / span, initial * span
+        limits = self.limits
+        if limits is not None:  # none for the COG distances (bounded by wheelbase and track)
+            # A range starting at 0 (a damping) cannot end a log scale: keep value / span.
+            floor = math.nextafter(limits.low, math.inf) if limits.low_open else limits.low
+            self.clipped = (floor > 0 and low < floor, high > limits.high)
+            low, high = (floor if self.clipped[0] else low), min(high, limits.high)
+        self.ends = (low, high)
+        return low, high
 
     def with_value(self, log_value: float) -> ParameterSet:
-        return self.params.updated({self.section: {self.key: float(np.exp(log_value))}})
+        value = float(np.exp(log_value))
+        if self.ends is not None:  # exp(log(end)) rounds: the ends are tried exactly
+            low, high = self.ends
+            value = low if value <= low * (1 + 1e-12) else high if value >= high * (1 - 1e-12) else value
+        return self.params.updated({self.section: {self.key: value}})
 
     def peak(self, log_value: float) -> float:
         """The main peak [Hz], NaN where the value gives no valid model or no peak."""
         try:
             value = main_peak_hz(self.model_name, self.with_value(log_value))
-        except RegensusError:  # outside the parameter's valid range, or no peak below 25 Hz
+        except RegensusError as error:  # an ill-conditioned model, or no peak below 25 Hz
+            self.refusal = str(error)
             return math.nan
         self.peaks.append(value)
         self.valid.append(log_value)
@@ -221,16 +252,16 @@ class _PeakSearch:
         finite = [p for p in ps if math.isfinite(p)]
         if not finite:
             raise checks.invalid("parameter", self.parameter,
-                                 f"gives no valid {self.model_name} model with a power peak "
-                                 f"below 25 Hz for any value from {math.exp(xs[0]):.4g} to "
-                                 f"{math.exp(xs[-1]):.4g}")
+                                 f"must give a valid {self.model_name} model with a power peak "
+                                 f"below 25 Hz somewhere from {math.exp(xs[0]):.4g} to "
+                                 f"{math.exp(xs[-1]):.4g}{self.unit()} (no value there does)")
         if max(finite) - min(finite) < NO_MOVE_HZ:
             lo, hi = self.searched()
             raise checks.invalid(
                 "parameter", self.parameter,
-                f"does not move the {self.model_name} model's main peak (it stays at "
-                f"{finite[0]:.4g} Hz for every value from {lo:.4g} to {hi:.4g}); choose a "
-                f"parameter that does")
+                f"must be a parameter that moves the peak; it does not move the "
+                f"{self.model_name} model's main peak (it stays at {finite[0]:.4g} Hz for "
+                f"every value from {lo:.4g} to {hi:.4g}{self.unit()})")
         low = high = None
         for a, b, pa, pb in zip(xs[:-1], xs[1:], ps[:-1], ps[1:]):
             if not (math.isfinite(pa) and math.isfinite(pb)):
@@ -283,12 +314,44 @@ class _PeakSearch:
         """The lowest and highest value that gave a peak (in the parameter's unit)."""
         return math.exp(min(self.valid)), math.exp(max(self.valid))
 
+    def unit(self) -> str:
+        """The parameter's unit after a space ("" when it has none)."""
+        return f" {self.limits.unit}" if self.limits is not None and self.limits.unit else ""
+
+    def beyond(self) -> str:
+        """What lies past each end of the search where the peak still moves towards the target."""
+        pairs = sorted(zip(self.valid, self.peaks))
+        if len(pairs) < 2:
+            return ""
+        notes = []
+        for (x_end, p_end), (_, p_next), at_high in ((pairs[0], pairs[1], False),
+                                                     (pairs[-1], pairs[-2], True)):
+            if (p_end - p_next) * (self.target - p_end) > 0:  # still moving towards it
+                notes.append(self._past_end(math.exp(x_end), p_end, at_high))
+        return "".join(notes)
+
+    def _past_end(self, value: float, peak_hz: float, at_high: bool) -> str:
+        """Why the search stops at `value`, where the peak (`peak_hz`) moves towards the target."""
+        side = "above" if at_high else "below"
+        where = f"; at {value:.4g}{self.unit()}"
+        moving = f"the peak ({peak_hz:.4g} Hz) still moves towards the target"
+        bracket_end = self.ends[1 if at_high else 0] if self.ends is not None else value
+        if abs(math.log(value / bracket_end)) > 1e-9:
+            return f"{where} {moving}, but values {side} give no valid model ({self.refusal})"
+        limits = self.limits
+        if limits is not None and self.clipped[1 if at_high else 0]:
+            return (f"{where}, the end of the valid range ({limits.reason}), {moving}: a value "
+                    f"{side} it might reach the target but is outside the parameter's valid range")
+        return (f"{where}, the end of the search (the value {'x' if at_high else '/'} 100), "
+                f"{moving}: to search beyond it, start from another value with "
+                f"--set {self.parameter}=VALUE")
+
     def failure(self) -> InputError:
         """The error when no value reaches the target: what the range reaches instead."""
         lo, hi = self.searched()
-        where = (f"{self.parameter} in [{lo:.4g}, {hi:.4g}] moves the {self.model_name} "
-                 f"model's main peak only between {min(self.peaks):.4g} and "
-                 f"{max(self.peaks):.4g} Hz")
+        where = (f"must be a peak {self.parameter} can reach; in [{lo:.4g}, {hi:.4g}]"
+                 f"{self.unit()} it moves the {self.model_name} model's main peak only between "
+                 f"{min(self.peaks):.4g} and {max(self.peaks):.4g} Hz")
         if min(self.peaks) < self.target < max(self.peaks):
             reached = ", ".join(f"{a:.4g} to {b:.4g}" for a, b in self.stretches)
             where += f", and never at the target: it reaches {reached} Hz"
@@ -296,4 +359,4 @@ class _PeakSearch:
             jumps = "; ".join(f"from {j.below_hz:.4g} to {j.above_hz:.4g} Hz at {j.value:.4g}"
                               for j in self.jumps)
             where += f" and jumps between modes {jumps}"
-        return checks.invalid("target_peak_hz", self.target, where)
+        return checks.invalid("target_peak_hz", self.target, where + self.beyond())
