@@ -399,3 +399,17 @@ def test_toml_errors(tmp_path):
     not_table.write_text("vehicle = 3\n")
     with pytest.raises(DataFileError, match=r"^vehicle file .*nt\.toml, vehicle = 3: must be a table"):
         ParameterSet.from_toml(not_table)
+
+
+def test_cog_distances_read_as_the_decimals_meant():
+    """Fig. 11's distances and a rear/right distance left by a given COG are the decimals
+    meant (2.4, not 2.4000000000000004; 1.05, not 1.0499999999999998)."""
+    want = {"centre": (1.6, 1.6, 0.7, 0.7), "a": (1.6, 1.6, 1.05, 0.35),
+            "b": (0.8, 2.4, 0.7, 0.7), "c": (0.8, 2.4, 1.05, 0.35)}
+    for position, distances in want.items():
+        v = VehicleParameters().with_cog(position)
+        got = (v.front_distance_m, v.rear_distance_m, v.left_distance_m, v.right_distance_m)
+        assert [repr(x) for x in got] == [repr(x) for x in distances], position
+    v = VehicleParameters().with_values(wheelbase_m=0.3, cog_to_front_axle_m=0.1,
+                                        track_width_m=0.7, cog_to_left_track_m=0.4)
+    assert (repr(v.rear_distance_m), repr(v.right_distance_m)) == ("0.2", "0.3")

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -141,7 +142,7 @@ class VehicleParameters(ParameterSection):
     @property
     def rear_distance_m(self) -> float:
         """COG to rear axle, l_b [m]."""
-        return self.wheelbase_m - self.front_distance_m
+        return _decimal_difference(self.wheelbase_m, self.front_distance_m)
 
     @property
     def left_distance_m(self) -> float:
@@ -151,7 +152,7 @@ class VehicleParameters(ParameterSection):
     @property
     def right_distance_m(self) -> float:
         """COG to the right wheels, l_r [m]."""
-        return self.track_width_m - self.left_distance_m
+        return _decimal_difference(self.track_width_m, self.left_distance_m)
 
     def with_cog(self, position: str) -> "VehicleParameters":
         """Copy with the COG at one of the paper's positions ``centre``, ``a``, ``b``, ``c``.
@@ -173,9 +174,20 @@ class VehicleParameters(ParameterSection):
         front_fraction, left_fraction = COG_POSITIONS[key]
         return dataclasses.replace(
             self,
-            cog_to_front_axle_m=front_fraction * self.wheelbase_m,
-            cog_to_left_track_m=left_fraction * self.track_width_m,
+            cog_to_front_axle_m=_decimal_product(front_fraction, self.wheelbase_m),
+            cog_to_left_track_m=_decimal_product(left_fraction, self.track_width_m),
         )
+
+
+# The COG distances are computed on the decimals the lengths were given as (their shortest
+# repr) and rounded once, so they read as meant: 3.2 - 0.8 is 2.4, not 2.4000000000000004,
+# and 0.75 x 1.4 is 1.05 (an ulp or so from the float arithmetic's result).
+def _decimal_difference(a: float, b: float) -> float:
+    return float(Fraction(repr(float(a))) - Fraction(repr(float(b))))
+
+
+def _decimal_product(fraction: float, length: float) -> float:
+    return float(Fraction(fraction) * Fraction(repr(float(length))))
 
 
 #: COG positions of Fig. 11 as fractions (of wheelbase from the front axle, of track
