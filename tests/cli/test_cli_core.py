@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from regensus.cli import main
-from regensus.errors import ParameterError, RegensusError
+from regensus.errors import OutputError, ParameterError, RegensusError
 from regensus.parameters import ParameterSet
 from regensus.solvers.frequency import frequency_grid, power_transmissibility
 from regensus.model.assembly import build_model
@@ -383,6 +383,7 @@ def test_freq_default_grid_is_in_hundredths_and_params_read_minus_zero_as_zero(c
 @pytest.mark.parametrize("failure,code", [
     (type("WriteFailed", (RegensusError, OSError), {})("out/params.csv = 'x': must be written "
                                                        "(No space left on device)"), 1),
+    (OutputError("out/params.json = 'x': must be written (No space left on device)"), 1),
     (MemoryError(), 1),
     (ParameterError("vehicle.body_mass_kg = 0.0: must lie in [0.1, 1e+06] kg"), 2),
 ])
