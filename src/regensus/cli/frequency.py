@@ -273,7 +273,7 @@ def _write_calibration(out, data: dict, model_name: str, parameter: str, before_
     from regensus.solvers.frequency import frequency_grid, power_transmissibility
 
     write_json(out / "calibration.json", data)
-    grid = frequency_grid()
+    grid = _decimal_grid(frequency_grid())
     before = power_transmissibility(build_model(model_name, before_params), grid)
     after = power_transmissibility(build_model(model_name, result.parameters), grid)
     write_csv(out / "calibration.csv", {"frequency_hz": grid,
