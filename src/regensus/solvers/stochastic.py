@@ -26,7 +26,8 @@ from regensus.solvers.frequency import current_transfer
 from regensus.model.assembly import SuspensionModel
 from regensus.excitation.iso8608 import RoadSpectrum, isotropic_coherency
 
-__all__ = ["ExpectedPower", "expected_power", "expected_total_power_vs_speed"]
+__all__ = ["ExpectedPower", "expected_power", "expected_total_power_vs_speed", "spatial_grid",
+           "wheel_input_cross_spectrum"]
 
 
 @dataclass(frozen=True)
@@ -51,9 +52,69 @@ class ExpectedPower:
     total_w: float
 
 
-def _spatial_grid(spectrum: RoadSpectrum, points: int) -> np.ndarray:
-    # Log spacing resolves both the body modes (low n) and the wheel hop (high n).
+def spatial_grid(spectrum: RoadSpectrum, points: int) -> np.ndarray:
+    """The spatial frequencies the expected values are integrated on [cycle/m].
+
+    Log spacing over the road's band resolves both the body modes (low n) and the wheel hop
+    (high n).
+
+    Parameters
+    ----------
+    spectrum : RoadSpectrum
+        The road's band.
+    points : int
+        Number of points (odd for Simpson's rule on whole pairs of intervals).
+
+    Returns
+    -------
+    ndarray, shape (points,)
+    """
     return np.geomspace(spectrum.n_min_cycles_per_m, spectrum.n_max_cycles_per_m, points)
+
+
+def wheel_input_cross_spectrum(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
+                               n_cycles_per_m: np.ndarray, n_tracks: int = 1,
+                               track_width_m: float | None = None) -> np.ndarray:
+    """One-sided temporal cross spectrum of the road displacements under the wheels.
+
+    ``G_jl(f) = coh_jl(n) Gd(n) / v exp(-i 2 pi n (d_j - d_l))`` at ``f = v n`` (see the
+    module docstring), per Hz: the wheels' delays behind the front axle and, on two
+    tracks, the isotropic left-right coherency.
+
+    Parameters
+    ----------
+    model : SuspensionModel
+        Gives the corners: their delays and tracks.
+    spectrum : RoadSpectrum
+        The road's displacement PSD.
+    speed_m_per_s : float
+        Constant speed v [m/s], > 0 (not checked here).
+    n_cycles_per_m : ndarray, shape (nf,)
+        Spatial frequencies n [cycle/m].
+    n_tracks : {1, 2}
+        1 (default): left and right tracks identical; 2: coherent by the isotropic
+        coherency over `track_width_m`.
+    track_width_m : float, optional
+        Separation of the tracks [m]; default the vehicle's track width.
+
+    Returns
+    -------
+    ndarray, complex, shape (nf, n_corners, n_corners)
+        ``G[f, j, l]`` [m^2/Hz], Hermitian in (j, l).
+    """
+    n = np.asarray(n_cycles_per_m, dtype=float)
+    delays = np.array([c.behind_front_axle_m for c in model.corners])
+    phase = np.exp(-2j * np.pi * n[:, None] * delays[None, :])  # (nf, wheel)
+    G = spectrum.psd(n) / speed_m_per_s  # temporal PSD per Hz at f = v n
+    if n_tracks == 1:
+        coupling = np.ones((n.size, model.n_corners, model.n_corners))
+    else:
+        width = model.vehicle.track_width_m if track_width_m is None else float(track_width_m)
+        rho = isotropic_coherency(n, width, spectrum.waviness)
+        tracks = np.array([c.track for c in model.corners])
+        same = tracks[:, None] == tracks[None, :]
+        coupling = np.where(same[None], 1.0, rho[:, None, None])
+    return coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
 
 
 def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
@@ -87,7 +148,7 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     names = model.corner_names
     if v == 0:
         return ExpectedPower(model.name, 0.0, {c: 0.0 for c in names}, 0.0)
-    n = _spatial_grid(spectrum, points)
+    n = spatial_grid(spectrum, points)
     with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked below
         per_rsa = _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m)
     if not np.all(np.isfinite(per_rsa)):
@@ -101,19 +162,7 @@ def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
 
 def _expected_per_rsa(model, spectrum, v, n, n_tracks, track_width_m) -> np.ndarray:
     H = current_transfer(model, v * n)  # (nf, rsa, wheel) [A/m]
-    delays = np.array([c.behind_front_axle_m for c in model.corners])
-    phase = np.exp(-2j * np.pi * n[:, None] * delays[None, :])  # (nf, wheel)
-    G = spectrum.psd(n) / v  # temporal PSD per Hz at f = v n
-    if n_tracks == 1:
-        coupling = np.ones((n.size, model.n_corners, model.n_corners))
-    else:
-        width = model.vehicle.track_width_m if track_width_m is None else float(track_width_m)
-        rho = isotropic_coherency(n, width, spectrum.waviness)
-        tracks = np.array([c.track for c in model.corners])
-        same = tracks[:, None] == tracks[None, :]
-        coupling = np.where(same[None], 1.0, rho[:, None, None])
-    # Cross spectrum of the wheel inputs, (nf, j, l).
-    cross = coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
+    cross = wheel_input_cross_spectrum(model, spectrum, v, n, n_tracks, track_width_m)
     integrand = np.real(np.einsum("fij,fjl,fil->fi", H, cross, np.conj(H)))
     mean_square_current = simpson(integrand * v, x=n, axis=0)
     return model.harvester.load_resistance_ohm * mean_square_current
