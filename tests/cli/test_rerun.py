@@ -156,3 +156,13 @@ def test_reproduce_records_its_provenance(reproduce_run):
     start = page.index(f'<script type="application/json" id="{HTML_ID}">')
     body = page[start:].split(">", 1)[1].split("</script>", 1)[0]
     assert json.loads(body.replace("<\\/", "</")) == record
+
+
+def test_rerun_keeps_a_cog_option(tmp_path, capsys):
+    """--cog a moves the COG itself: the rerun's vehicle file must not fix it at the centre
+    (explicit distances beside --cog are refused)."""
+    out = tmp_path / "o"
+    assert run(capsys, "freq", "--model", "full", "--cog", "a", "--points", "40", "--out", out)[0] == 0
+    code, stdout, err = run(capsys, "rerun", out / "freq_full_cog_a.csv")
+    assert code == 0, err
+    assert stdout.startswith("same numbers: ") and "in freq_full_cog_a.csv match" in stdout

@@ -72,6 +72,8 @@ def main(argv: list[str] | None = None) -> int:
         click.echo("regensus: interrupted", err=True)
         return 130
     except RunInterrupted as exc:  # a resumable run: what was saved, how to continue
+        if sys.stderr.isatty():
+            click.echo(err=True)  # off the line of the progress bar and the ^C
         click.echo(f"regensus: interrupted{': ' + str(exc) if str(exc) else ''}", err=True)
         return 130
     except RegensusError as exc:

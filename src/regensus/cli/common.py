@@ -449,7 +449,8 @@ def resume_option(func):
             raise checks.invalid("--resume", resume, "must be a non-empty path")
         store = RealizationStore(
             resume, lambda: provenance.request_identity(provenance.current()),
-            default_directory=lambda sha: _default_pieces_dir(ctx, sha))
+            default_directory=lambda sha: _default_pieces_dir(ctx, sha),
+            name="--resume" if resume is not None else "pieces directory")
         if resume is not None:
             store.prepare()  # a directory of another run is refused before any work
         with realization_store(store):

@@ -61,7 +61,7 @@ def rerun(result):
     path = Path(result)
     record, kind = read_provenance(path)
     if record["version"] != __version__:
-        raise checks.invalid("RESULT", str(path), f"must come from this version of regensus "
+        raise checks.invalid("RESULT", path, f"must come from this version of regensus "
                              f"({__version__}; it was written by {record['version']})")
     with tempfile.TemporaryDirectory(prefix="regensus-rerun-") as tmp:
         remade = _remake(record, path, Path(tmp))
@@ -82,12 +82,18 @@ def _remake(record: dict, path: Path, tmp: Path) -> Path:
     name = record["command"]
     command = cli.commands.get(name)
     if command is None or name == "rerun" or not isinstance(record.get("options"), dict):
-        raise checks.invalid("RESULT", str(path), f"must hold a whole provenance record "
+        raise checks.invalid("RESULT", path, f"must hold a whole provenance record "
                              f"(command {name!r} is not one regensus runs)")
     args = [name, *_arguments(command, record, path)]
     for section in ("vehicle", "harvester"):
+        values = dict(record["parameters"].get(section, {}))
+        if section == "vehicle" and record["options"].get("cog") is not None:
+            # --cog set the COG (the record holds the centre's distances, resolved): explicit
+            # distances would be refused beside it
+            values.pop("cog_to_front_axle_m", None)
+            values.pop("cog_to_left_track_m", None)
         toml = tmp / f"{section}.toml"
-        toml.write_text(_toml(section, record["parameters"].get(section, {})), encoding="utf-8")
+        toml.write_text(_toml(section, values), encoding="utf-8")
         args += [f"--{section}", str(toml)]
     args += ["--out", str(tmp / "out")]
     if any(p.name == "quiet" for p in command.params):
@@ -97,11 +103,11 @@ def _remake(record: dict, path: Path, tmp: Path) -> Path:
         code = main(args)
     if code != 0:
         why = (errors.getvalue().strip().splitlines() or ["no message"])[-1]
-        raise checks.invalid("RESULT", str(path), f"must be remade by its recorded run "
+        raise checks.invalid("RESULT", path, f"must be remade by its recorded run "
                              f"(it failed: {why})")
     remade = tmp / "out" / path.name
     if not remade.is_file():
-        raise checks.invalid("RESULT", str(path), f"must be a file its recorded run writes "
+        raise checks.invalid("RESULT", path, f"must be a file its recorded run writes "
                              f"(regensus {name} wrote no {path.name})")
     return remade
 
@@ -141,7 +147,7 @@ def _cycle_file(record: dict, value, path: Path):
         return value
     cycle = Path(source["path"])
     if not cycle.is_file() or hashlib.sha256(cycle.read_bytes()).hexdigest() != source["sha256"]:
-        raise checks.invalid("RESULT", str(path), f"must have its cycle file {cycle} as it was "
+        raise checks.invalid("RESULT", path, f"must have its cycle file {cycle} as it was "
                              "(it is missing or was changed since the run)")
     return str(cycle)
 
@@ -177,14 +183,14 @@ def _compare(given: Path, remade: Path, kind: str) -> tuple[int, float]:
         for where, a, b in pairs:
             difference = _relative(a, b)
             if not difference <= RELATIVE_TOLERANCE:
-                raise checks.invalid("RESULT", str(given), f"must give the same numbers when "
+                raise checks.invalid("RESULT", given, f"must give the same numbers when "
                                      f"rerun ({where} = {a!r} in the file, {b!r} in the rerun: "
                                      f"relative difference {difference:.3g} > "
                                      f"{RELATIVE_TOLERANCE:g})", _Differs)
             count += 1
             worst = max(worst, difference)
     except _ShapeError as exc:
-        raise checks.invalid("RESULT", str(given), f"must have the shape of its rerun "
+        raise checks.invalid("RESULT", given, f"must have the shape of its rerun "
                              f"({exc})", _Differs) from None
     return count, worst
 

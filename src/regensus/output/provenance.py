@@ -198,15 +198,15 @@ def read_provenance(path: str | Path, name: str = "RESULT") -> tuple[dict, str]:
     target = Path(path)
     kind = target.suffix.lower().lstrip(".")
     if kind not in ("json", "csv"):
-        raise checks.invalid(name, str(target), "must be a .json or .csv result file regensus wrote")
+        raise checks.invalid(name, target, "must be a .json or .csv result file regensus wrote")
     try:
         text = target.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise checks.invalid(name, str(target), f"must be a readable text file "
+        raise checks.invalid(name, target, f"must be a readable text file "
                              f"({getattr(exc, 'strerror', None) or exc})") from None
     raw = _json_record(text, target, name) if kind == "json" else _csv_record(text, target, name)
     if raw is None:
-        raise checks.invalid(name, str(target), "must hold the provenance record regensus "
+        raise checks.invalid(name, target, "must hold the provenance record regensus "
                              "writes (this file has none: written by hand, or by a version "
                              "before records)")
     record = raw
@@ -225,14 +225,14 @@ def read_provenance(path: str | Path, name: str = "RESULT") -> tuple[dict, str]:
 
 
 def _broken(name: str, target: Path, why: str) -> InputError:
-    return checks.invalid(name, str(target), f"must hold a whole provenance record ({why})")
+    return checks.invalid(name, target, f"must hold a whole provenance record ({why})")
 
 
 def _json_record(text: str, target: Path, name: str):
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise checks.invalid(name, str(target), f"must be a JSON file ({exc.msg} at line "
+        raise checks.invalid(name, target, f"must be a JSON file ({exc.msg} at line "
                              f"{exc.lineno})") from None
     return data.get("provenance") if isinstance(data, dict) else None
 
