@@ -231,21 +231,29 @@ class RealizationStore:
             Its content.
         """
         try:
-            if not (self._directory / _MANIFEST).is_file():
-                self._directory.mkdir(parents=True, exist_ok=True)
-                atomic_write_text(self._directory / _MANIFEST, json.dumps(
-                    {"format": PIECES_FORMAT, "sha256": self.sha256,
-                     "identity": self._identity}, indent=1, sort_keys=True) + "\n")
-            run_manifest = path.parent / _MANIFEST
-            if not run_manifest.is_file():
-                path.parent.mkdir(exist_ok=True)
-                run = next(p for p in self.runs if p.directory == path.parent)
-                atomic_write_text(run_manifest, json.dumps(run.manifest) + "\n")
-            atomic_write_bytes(path, data)
+            try:
+                self._write_once(path, data)
+            except FileNotFoundError:
+                # An identical run elsewhere finished and removed the shared default folder
+                # meanwhile: make it again (its pieces held the same numbers).
+                self._write_once(path, data)
         except OSError as exc:
             what = Path(exc.filename).name if exc.filename else path.name
             raise checks.invalid(self.name, self._directory, f"must be writable "
                                  f"({exc.strerror or exc} saving {what})", OutputError) from None
+
+    def _write_once(self, path: Path, data: bytes) -> None:
+        if not (self._directory / _MANIFEST).is_file():
+            self._directory.mkdir(parents=True, exist_ok=True)
+            atomic_write_text(self._directory / _MANIFEST, json.dumps(
+                {"format": PIECES_FORMAT, "sha256": self.sha256,
+                 "identity": self._identity}, indent=1, sort_keys=True) + "\n")
+        run_manifest = path.parent / _MANIFEST
+        if not run_manifest.is_file():
+            path.parent.mkdir(exist_ok=True)
+            run = next(p for p in self.runs if p.directory == path.parent)
+            atomic_write_text(run_manifest, json.dumps(run.manifest) + "\n")
+        atomic_write_bytes(path, data)
 
     @property
     def saved(self) -> int:
