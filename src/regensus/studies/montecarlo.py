@@ -407,17 +407,19 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
         return results
     _TASK = task  # inherited by the forked workers
     try:
-        _run_parallel(todo, seeds, workers, finished)
+        # With a store, one realization per task: each is saved the moment it finishes, so an
+        # interruption loses at most the realizations under way.
+        _run_parallel(todo, seeds, workers, finished, 1 if pieces is not None else 4)
     finally:
         _TASK = None
     return results
 
 
-def _run_parallel(todo: list, seeds: list, workers: int, finished) -> None:
+def _run_parallel(todo: list, seeds: list, workers: int, finished, largest_block: int) -> None:
     """The realizations `todo` over `workers` forked processes, each passed to `finished`
     as its block returns; on any exception the pool is stopped before it goes on."""
-    # Small blocks keep the progress display moving, the load balanced and the pieces fresh.
-    block = max(1, min(4, len(todo) // (4 * workers) or 1))
+    # Small blocks keep the progress display moving and the load balanced.
+    block = max(1, min(largest_block, len(todo) // (4 * workers) or 1))
     blocks = [[(r, seeds[r]) for r in todo[i:i + block]] for i in range(0, len(todo), block)]
     before = set(multiprocessing.active_children())
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
