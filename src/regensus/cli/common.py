@@ -15,7 +15,7 @@ import numpy as np
 from regensus import checks
 from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
-from regensus.errors import InputError, RegensusError
+from regensus.errors import InputError, OutputError, RegensusError
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output import provenance
 from regensus.output.files import (check_output_dir, check_result, prepare_output_dir,
@@ -458,13 +458,16 @@ def resume_option(func):
                 result = func(ctx, *args, **kwargs)
             except KeyboardInterrupt:
                 raise RunInterrupted(store.interrupted_text()) from None
-            except RegensusError as exc:
+            except OutputError as exc:
                 kept = store.kept_text()
                 if not kept:
                     raise
                 # The finished realizations are kept (a full disk at the end of a long run
                 # must not cost the run): the error says where.
                 raise type(exc)(f"{exc} ({kept})") from None
+            except RegensusError:
+                store.remove()  # a refusal: the same command would be refused again
+                raise
         store.remove()  # the command completed: its pieces are no longer needed
         return result
 
