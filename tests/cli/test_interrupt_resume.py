@@ -135,3 +135,19 @@ def test_a_killed_run_resumes_to_the_same_numbers(tmp_path, capsys):
     assert run(capsys, *args, "--out", tmp_path / "whole")[0] == 0
     assert numbers(tmp_path / "killed" / "road.json") == numbers(tmp_path / "whole" / "road.json")
     assert not where.exists()
+
+
+def test_a_refusal_after_the_realizations_removes_the_pieces(tmp_path, monkeypatch, capsys):
+    """Refused after the Monte Carlo (here: at writing), the same command would be refused
+    again, so nothing is kept; a failed write keeps them (tests/output/test_all_or_nothing)."""
+    from regensus import checks
+    from regensus.cli.common import Context
+
+    def refuse(self, data, lines, write_files):
+        raise checks.invalid("result", "x", "must be finite")
+
+    monkeypatch.setattr(Context, "finish", refuse)
+    where = tmp_path / "p"
+    code, _, err = run(capsys, *ROAD, "--realizations", "2", "--resume", where)
+    assert code == 2 and err == "regensus: error: result = 'x': must be finite\n"
+    assert not where.exists()
