@@ -101,6 +101,8 @@ def _remake(record: dict, path: Path, tmp: Path) -> Path:
     errors = io.StringIO()
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(errors):
         code = main(args)
+    if code == 130:
+        raise KeyboardInterrupt  # Ctrl-C during the rerun: interrupted, not a failed check
     if code != 0:
         why = (errors.getvalue().strip().splitlines() or ["no message"])[-1]
         raise checks.invalid("RESULT", path, f"must be remade by its recorded run "
