@@ -13,13 +13,13 @@ MAX_SAMPLES = 30_000_000
 #: Most samples one whole request may simulate: every run of every realization, a generated
 #: road grid point counted as one sample (:mod:`regensus.studies.workload`). About 1.4 h on
 #: 2 workers at the estimate's conservative throughput (half an hour at the measured one);
-#: the paper's Fig. 17 at 100 realizations is 9.2e8, so about 2,000 realizations fit.
+#: the paper's Fig. 17 at 100 realizations is 9.5e8, so 2,099 realizations fit.
 MAX_TOTAL_SAMPLES = 20_000_000_000
 
 #: Most memory one request's estimate may reach [bytes]. A fixed number, not a share of this
 #: machine's memory, so that whether a request is accepted does not depend on where it runs
 #: (a test, a reproduction, a colleague's laptop: 4 GiB fits one with 8 GiB beside the
-#: system). The paper's Fig. 17 needs about 1.1 GiB per worker; default workers are cut to
+#: system). The paper's Fig. 17 needs about 1 GiB per worker; default workers are cut to
 #: those that fit, so the limit refuses only what one worker cannot hold.
 MAX_MEMORY_BYTES = 4 * 2**30
 

@@ -270,8 +270,9 @@ def test_sine_speeds_are_bounded():
 
 # --- wording ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("seconds,text", [(40.0, "40 s"), (130.0, "2.2 min"), (5000.0, "83 min"), (6000.0, "1.7 h"),
-                                          (9 * 86400.0, "9 days"), (3e9, "95 years")])
+@pytest.mark.parametrize("seconds,text", [(40.0, "40 s"), (130.0, "2.2 min"), (5000.0, "83 min"),
+                                          (6000.0, "1.7 h"), (9 * 86400.0, "9 days"),
+                                          (3e9, "95 years")])
 def test_durations_read_in_their_unit(seconds, text):
     assert workload.format_duration(seconds) == text
 

@@ -9,9 +9,10 @@ names it, gives the estimate and the rule, and says what would fit
 (:func:`check_drive_work`, :func:`check_sine_work`). The check costs arithmetic only, so it
 comes before any road, wheel input or simulation.
 
-The memory model counts the large arrays of a run, measured with :mod:`tracemalloc` on the
-paper's runs and rounded up (``tests/studies/test_workload.py`` holds the estimate between 1
-and 1.6 times the measured peak):
+The memory model counts the large arrays of a run, measured with :mod:`tracemalloc` and
+rounded up (``tests/studies/test_workload.py`` holds the estimate above the peak tracemalloc
+measures, and its arrays, without the fixed allowance per process, within 0.9 to 1.7 times
+that peak; on one realization of the paper's Fig. 17 the whole estimate is 1.2 times it):
 
 * per road realization and worker: the FFT of :func:`~regensus.excitation.profiles.generate_road`,
   :data:`BYTES_PER_ROAD_FFT_POINT` per point and track (spectra, signals and the profile);
