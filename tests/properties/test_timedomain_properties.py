@@ -215,7 +215,14 @@ def test_expected_power_equals_the_simulated_mean_over_one_road_period(params, n
 #: shared inputs reach. The reduced run's per-RSA powers were off by ~1e-7 to 2e-6 from rest on
 #: a random road, up to 1.4e-4 in a 0.37 Hz sine steady state, and its energy account
 #: closed only to ~1e-8 (1e-12 without the reduction), until reachable_basis judged its
-#: invariance residual row by row.
+#: invariance residual row by row. Then, still, 1 vehicle with a sideways COG offset in
+#: about 70 was off by 1e-9 to 2.6e-9: the four coil poles, distinct but 1e-8 apart, were
+#: taken as one eigenvalue, and of the three directions the two shared inputs reach through
+#: them only two were kept (14 states instead of 15). reachable_basis now keeps what the
+#: poles' spread reaches (the cluster's Krylov space) and accepts a residual of 1e-9, not
+#: 1e-7; over 700 such random vehicles the worst difference is then 3e-10 (7e-11 typical).
+#: This vehicle now reduces to 15 states (all but the warp mode's wheel and coil states),
+#: so the example runs the reduced path; before, the check refused its subspace.
 COG_RIGHT = ParameterSet(VehicleParameters().with_cog("a"))
 
 
@@ -225,10 +232,11 @@ COG_RIGHT = ParameterSet(VehicleParameters().with_cog("a"))
 def test_reduced_simulation_equals_the_full_one(params, speed, seed):
     """The simulator's reduction (left = right on a one-track road) changes nothing but cost.
 
-    Its docstring promises agreement "to rounding"; 1e-9 of the run's total power (or road
-    work) is far above rounding (the unreduced account closes to 1e-12) and far below the
-    differences seen before the fix (1e-7 to 1.4e-4). Per corner the error is judged
-    against the total, the scale of the subspace's residual, not against a corner's share.
+    1e-9 of the run's total power (or road work): the reduction accepts a subspace whose
+    invariance residual is at most 1e-9 of each row of A, and the powers then differ by
+    about 1e-2 of that (3e-10 at worst over 700 random vehicles); the differences seen
+    before the fixes were 1e-9 to 1.4e-4. Per corner the error is judged against the total,
+    the scale of the subspace's residual, not against a corner's share.
     """
     model = build_model("full", params)
     road, step = short_drive(model, seed, speed, duration_s=5.0)

@@ -474,6 +474,37 @@ def test_reachable_basis_of_two_identical_subsystems_driven_alike():
     assert reachable_basis(A, np.hstack([np.vstack([b, 0 * b]), np.vstack([0 * b, b])])) is None
 
 
+def _step_response(A, B, t):
+    """x(t) from rest under a unit step of every input: the integral of expm(A s) B (exact)."""
+    n, m = B.shape
+    big = np.zeros((n + m, n + m))
+    big[:n, :n], big[:n, n:] = A, B
+    return scipy.linalg.expm(big * t)[:n, n:]
+
+
+@pytest.mark.parametrize("spread", [1e-8, 1e-5])
+def test_reachable_basis_keeps_what_close_but_distinct_poles_reach(spread):
+    """The old reduction kept 3 of these 5 states and was off by about `spread`."""
+    from regensus.solvers.lti import reachable_basis
+
+    # Three coil-like poles near -2e5 1/s, `spread` apart (relative), one shared input, and
+    # a slow oscillator driven by the same input. The poles are distinct, so the input
+    # reaches a direction through their spread (x_k differ by ~spread); a cluster reduced to
+    # its coupling's rank (1 direction) was off by ~spread. Step responses compared (matrix
+    # exponentials of norm up to 1e5 round to ~1e-11: the bound is 1e-10).
+    poles = -2e5 * (1 + spread * np.array([0.0, 1.0, 2.5]))
+    A = scipy.linalg.block_diag(np.diag(poles), np.array([[0.0, 1.0], [-400.0, -2.0]]))
+    B = np.array([[2e5], [2e5], [2e5], [0.0], [1.0]])
+    U = reachable_basis(A, B)
+    if U is None:
+        return  # every direction counted as reached: the full system is simulated, exactly
+    assert U.shape[1] > 3  # not the coupling's rank: one pole direction + the oscillator
+    for t in (1e-6, 1e-5, 1e-3, 0.5):
+        full = _step_response(A, B, t)
+        reduced = U @ _step_response(U.T @ A @ U, U.T @ B, t)
+        assert np.abs(reduced - full).max() <= 1e-10 * np.abs(full).max(), t
+
+
 def test_reachable_basis_checks_the_system_like_the_simulator():
     from regensus.solvers.lti import reachable_basis
 
