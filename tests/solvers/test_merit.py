@@ -179,6 +179,37 @@ def test_tyre_force_tends_to_the_tyre_impedance_at_high_frequency(tyre_damping):
         assert gaps[0] > gaps[1] > gaps[2]
 
 
+def test_output_rows_are_the_motion_they_name(models):
+    """Each output against the displacements of the direct solve, and the signs: at 4 Hz
+    (above the body modes, below wheel hop) the wheel follows the road and the body hardly
+    moves, so a rising road compresses the stroke; at 40 Hz the wheel stands still and a
+    rising road compresses the tyre."""
+    x, y = 0.9, -0.4
+    for name in MODELS:
+        model = models[name]
+        wheel = model.corner_names[0]
+        f = np.array([0.01, 1.3, 4.0, 9.0, 40.0])
+        w = 2 * np.pi * f
+        response = harmonic_response(model, f, wheel)
+        out = output_amplitudes(model, f, wheel, seat_m=(x, y))
+        Q = dict(zip(model.body_dofs, response.displacement.T))
+        arms = {"heave": 1.0, "pitch": x, "roll": y}
+        seat = sum(arms[d] * Q[d] for d in model.body_dofs)
+        np.testing.assert_allclose(out["seat_acceleration_m_per_s2"], -w ** 2 * seat, rtol=1e-9)
+        np.testing.assert_allclose(out["body_acceleration_m_per_s2"], -w ** 2 * Q["heave"], rtol=1e-9)
+        for d in model.body_dofs[1:]:
+            np.testing.assert_allclose(out[f"{d}_acceleration_rad_per_s2"], -w ** 2 * Q[d], rtol=1e-9)
+        kt, ct = model.vehicle.tyre_stiffness_n_per_m, model.vehicle.tyre_damping_n_s_per_m
+        for i, c in enumerate(model.corner_names):
+            wheel_motion = response.displacement[:, len(model.body_dofs) + i]
+            road = response.road_m[:, i]
+            np.testing.assert_allclose(out[f"tyre_force_{c}_n"], (kt + 1j * w * ct) * (road - wheel_motion),
+                                       rtol=1e-9, atol=1e-12 * kt)
+            np.testing.assert_allclose(out[f"stroke_{c}_m"], response.stroke_m[:, i], rtol=1e-9, atol=1e-15)
+        assert out[f"stroke_{wheel}_m"][2].real > 0.5
+        assert out[f"tyre_force_{wheel}_n"][4].real > 0.9 * kt
+
+
 # --------------------------------------------------------------------------------------------
 # Scaling, cross-checks, identities
 # --------------------------------------------------------------------------------------------
