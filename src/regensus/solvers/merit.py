@@ -388,8 +388,9 @@ def expected_merit(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s
     InputError
         If an argument breaks its rule (one line).
     """
-    return expected_merit_grid(model, spectrum, [speed_m_per_s], None, n_tracks, track_width_m,
-                               seat_m, max_stroke_m, points)[None][0]
+    v = check_speed("speed_m_per_s", speed_m_per_s)
+    return expected_merit_grid(model, spectrum, [v], None, n_tracks, track_width_m, seat_m,
+                               max_stroke_m, points)[None][0]
 
 
 def expected_merit_grid(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m_per_s,
