@@ -194,9 +194,9 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
     chosen = min(search.solutions, key=lambda x: (abs(x - log_initial), x))
     solved = search.with_value(chosen)
     return CalibrationResult(
-        parameter, float(math.exp(chosen)), float(initial), float(target_peak_hz),
+        parameter, search.value_of(chosen), float(initial), float(target_peak_hz),
         float(search.peak(chosen)), model_name, solved,
-        solutions=tuple(sorted(float(math.exp(x)) for x in search.solutions)),
+        solutions=tuple(sorted(search.value_of(x) for x in search.solutions)),
         jumps=tuple(search.jumps))
 
 
@@ -229,12 +229,19 @@ class _PeakSearch:
         self.ends = (low, high)
         return low, high
 
-    def with_value(self, log_value: float) -> ParameterSet:
+    def value_of(self, log_value: float) -> float:
+        """The parameter's value at `log_value`; exp(log(end)) rounds, so the ends are exact."""
         value = float(np.exp(log_value))
-        if self.ends is not None:  # exp(log(end)) rounds: the ends are tried exactly
+        if self.ends is not None:
             low, high = self.ends
-            value = low if value <= low * (1 + 1e-12) else high if value >= high * (1 - 1e-12) else value
-        return self.params.updated({self.section: {self.key: value}})
+            if value <= low * (1 + 1e-12):
+                return low
+            if value >= high * (1 - 1e-12):
+                return high
+        return value
+
+    def with_value(self, log_value: float) -> ParameterSet:
+        return self.params.updated({self.section: {self.key: self.value_of(log_value)}})
 
     def peak(self, log_value: float) -> float:
         """The main peak [Hz], NaN where the value gives no valid model or no peak."""
