@@ -41,10 +41,11 @@ def test_parameter_file_with_byte_order_mark_is_read(capsys, tmp_path):
 
 @pytest.mark.parametrize("args, fragment", [
     (("freq", "--model", "quarter", "--points", "1000000000000"), "points"),
-    (("sine", "--model", "quarter", "--speeds", "1e6"), "samples"),
+    (("sine", "--model", "quarter", "--speeds", "1e6"), "must lie in [0, 150] m/s"),
+    (("sine", "--model", "quarter", "--speeds", "0.001", "--wavelength", "10000"), "samples"),
     (("road", "--model", "quarter", "--realizations", "2", "--duration", "1e9"), "duration"),
     (("params", "--set", "harvester.load_resistance_ohm=1e308"), "must lie in [0.001, 1e+06] ohm"),
-    (("road", "--model", "quarter", "--speed", "1e300"), "not finite"),
+    (("road", "--model", "quarter", "--speed", "1e300"), "must lie in [0, 150] m/s"),
     (("freq", "--model", "full", "--points", "3", "--cog", "a", "--set",
       "vehicle.cog_to_front_axle_m=1.0"), "--cog"),
     (("cycle", "--cycle", ""), "cycle = ''"),
