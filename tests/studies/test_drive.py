@@ -169,7 +169,7 @@ def test_set_up_errors(models):
     with pytest.raises(InputError, match=r"step_s = 0\.5: must be at most half the 0\.8 s"):
         DriveSetup(RoadSpec(), [DriveSpec(cycle=DrivingCycle("blip", [0.0, 0.8], [1.0, 1.0]),
                                           step_s=0.5)], models, PARAMS)
-    with pytest.raises(InputError, match="step_s = 0.01: too coarse for the road content"):
+    with pytest.raises(InputError, match=r"step_s = 0.01: must be <= .* too coarse for the road content"):
         DriveSetup(RoadSpec(), [DriveSpec(cycle="HWFET", step_s=1e-2)], models, PARAMS)
     with pytest.raises(InputError, match="drives = \\(\\): must hold at least one drive"):
         DriveSetup(RoadSpec(), [], models, PARAMS)

@@ -209,9 +209,10 @@ def check_step_resolves(model: SuspensionModel, step_s: float, road_hz: float) -
         if f > 0 and step_s * f * MIN_SAMPLES_PER_PERIOD > 1.0:
             suggest = 1.0 / (20.0 * f)
             raise InputError(
-                f"step_s = {step_s:g}: too coarse for {label} at {f:.4g} Hz, must be <= "
-                f"{1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s (at least {MIN_SAMPLES_PER_PERIOD} "
-                f"samples per period); use a step of {suggest:.3g} s or less")
+                f"step_s = {step_s:g}: must be <= {1.0 / (MIN_SAMPLES_PER_PERIOD * f):.3g} s "
+                f"(it is too coarse for {label} at {f:.4g} Hz: at least "
+                f"{MIN_SAMPLES_PER_PERIOD} samples per period); use a step of {suggest:.3g} s "
+                f"or less")
 
 
 def wheel_inputs(model: SuspensionModel, road, speed, time_s, start_m: float | None = None,
