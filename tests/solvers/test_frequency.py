@@ -254,10 +254,10 @@ def test_input_validation():
     ((-1.0, 1.0, 10), r"^fmin = -1.0: must lie in \[0, 1e\+12\] Hz"),
     ((0.0, np.inf, 10), r"^fmax = inf: must lie in \[0, 1e\+12\] Hz"),
     ((0.0, 1e200, 10), r"^fmax = 1e\+200: must lie in \[0, 1e\+12\] Hz \(far above the coil"),
-    ((0.0, 1.0, 1), r"^points = 1: must be an integer from 2 to 10000000"),
+    ((0.0, 1.0, 1), r"^points = 1: must be an integer from 2 to 1000000"),
     ((0.0, 1.0, 0), r"^points = 0: must be an integer"),
     ((0.0, 1.0, 2.5), r"^points = 2.5: must be an integer"),
-    ((0.0, 1.0, 10**8), r"^points = 100000000: must be an integer from 2 to 10000000"),
+    ((0.0, 1.0, 10**8), r"^points = 100000000: must be an integer from 2 to 1000000"),
 ])
 def test_frequency_grid_validation(args, match):
     with pytest.raises(InputError, match=match):

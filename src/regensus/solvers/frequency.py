@@ -39,8 +39,10 @@ __all__ = [
     "main_power_peak",
 ]
 
-#: Largest frequency grid accepted (memory grows with it).
-MAX_FREQUENCY_POINTS = 10_000_000
+#: Largest frequency grid accepted. Each point of the three models' responses holds about
+#: 1.8 kB (measured: 100,000 points of `freq --model all` add 180 MB), so this keeps a run
+#: near 2 GB and a minute, inside the 4 GiB memory limit of :mod:`regensus.limits`.
+MAX_FREQUENCY_POINTS = 1_000_000
 
 #: Highest frequency accepted [Hz]. The models are rigid bodies on springs with a coil whose
 #: pole lies near 34 kHz for the paper's harvester; far above that the response is zero to
