@@ -85,6 +85,14 @@ def test_a_request_beyond_the_limits_is_one_line_before_any_work(tmp_path, capsy
     assert len(err.splitlines()) == 1, err
     assert re.fullmatch(f"regensus: error: {rule}\n", err), err
     assert files_under(tmp_path) == []
+    assert not out.exists()  # not even an empty --out directory
+
+
+def test_realizations_beyond_the_limits_do_not_stop_figures_that_use_none(tmp_path, capsys):
+    # Only Fig. 17 simulates road realizations: Fig. 9 is made whatever --realizations says.
+    code, _, err = run(capsys, "figure", "9", "--realizations", BILLION, "--out", str(tmp_path))
+    assert code == 0, err
+    assert (tmp_path / "fig09.csv").is_file()
 
 
 def test_python_reproduce_refuses_before_making_its_directory(tmp_path, no_work):

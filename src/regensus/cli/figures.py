@@ -42,12 +42,14 @@ def figure(ctx, numbers, realizations, seed, quiet):
     numbers = [check_figure_number(number) for number in numbers]
     # Every setting is checked before the first figure is written.
     monte_carlo = MonteCarloSpec(realizations, seed)
-    out = ctx.output_dir()
-    if out is None:
+    if ctx.out is None:
         raise not_given("--out", "must name the directory the figures are written to, "
                                  "e.g. --out figures")
     bar = ctx.progress_bar(realizations, "road realizations (Fig. 17)", quiet)
     cache = StudyCache(ctx.parameters, monte_carlo=monte_carlo, progress=bar.update)
+    if 17 in numbers:  # its realizations are the only work that can be too large
+        cache.check_work()
+    out = ctx.output_dir()  # made only once the request is known to fit
     from regensus.output.files import staged_output
 
     written = {}
@@ -98,8 +100,11 @@ def reproduce(ctx, realizations, seed, workers, quiet):
     if ctx.out is None:
         raise not_given("--out", "must name the directory the results are written to, "
                                  "e.g. --out results")
+    from regensus.output.figures import StudyCache
     from regensus.output.files import staged_output
 
+    # Refused beyond the work limits before --out is made (run() checks again).
+    StudyCache(ctx.parameters, monte_carlo=monte_carlo).check_work()
     bar = ctx.progress_bar(realizations, "road realizations", quiet)
     out = ctx.output_dir()
     with staged_output(out) as stage:  # every file or none (a full disk, Ctrl-C)

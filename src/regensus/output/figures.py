@@ -69,12 +69,13 @@ class StudyCache:
         # else here keeps a bad value from surfacing only when Fig. 17 runs.
         if not isinstance(self.monte_carlo, MonteCarloSpec):
             raise checks.invalid("monte_carlo", self.monte_carlo, "must be a MonteCarloSpec")
-        self.check_work()
 
     def check_work(self) -> None:
         """Refuse Fig. 17's Monte Carlo run beyond the work limits
-        (:mod:`regensus.studies.workload`) before any figure is made: its set-up's estimate,
-        arithmetic only. (The sine study at the paper's 7 speeds fits at every wavelength.)"""
+        (:mod:`regensus.studies.workload`): its set-up's estimate, arithmetic only. Callers
+        that make Fig. 17 after other figures call it first, so nothing is written for a
+        request that cannot finish; the run itself checks again. (The sine study at the
+        paper's 7 speeds fits at every wavelength.)"""
         from regensus.studies.cycle import PAPER_DRIVES, PAPER_ROADS
         from regensus.studies.drive import DriveSetup, build_models
 

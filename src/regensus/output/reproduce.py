@@ -121,6 +121,7 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
     params = parameters if parameters is not None else ParameterSet()
     # The cache refuses work beyond the limits (Fig. 17's realizations): before `out` is made.
     cache = StudyCache(params, monte_carlo=spec, progress=progress)
+    cache.check_work()
     directory = prepare_output_dir(out)
     say = log if log is not None else (lambda text: None)
     started = time.monotonic()
