@@ -18,7 +18,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "regensus"
 
 #: Layer of each top-level module or package, top (0) to bottom.
 LAYERS = {
-    "errors": 0, "checks": 0, "limits": 0, "atomic": 0, "parameter_input": 0, "parameters": 0,
+    "errors": 0, "checks": 0, "limits": 0, "atomic": 0, "input_files": 0, "parameter_input": 0, "parameters": 0,
     "model": 1,
     "excitation": 2,
     "solvers": 3,

@@ -23,6 +23,7 @@ from typing import Any
 
 from regensus import checks
 from regensus.errors import DataFileError, ParameterError
+from regensus.input_files import UnreadableFile, read_input_bytes
 
 __all__ = [
     "ParameterChanges",
@@ -106,13 +107,11 @@ def read_toml(path: str | Path, kind: str) -> dict[str, Any]:
     name = f"{kind} file"
     path = Path(path)
     try:
-        return tomllib.loads(path.read_bytes().decode("utf-8-sig"))
+        return tomllib.loads(read_input_bytes(path, "a TOML file").decode("utf-8-sig"))
+    except UnreadableFile as exc:
+        raise invalid_file(name, path, exc.rule) from None
     except UnicodeDecodeError:
         raise invalid_file(name, path, "must be UTF-8 text") from None
-    except FileNotFoundError:
-        raise invalid_file(name, path, "must exist") from None
-    except IsADirectoryError:
-        raise invalid_file(name, path, "must be a TOML file (it is a directory)") from None
     except tomllib.TOMLDecodeError as exc:
         raise invalid_file(name, path, f"must be valid TOML ({exc})") from None
     except RecursionError:

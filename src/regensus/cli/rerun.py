@@ -39,7 +39,7 @@ _VOLATILE_KEYS = ("run time [s]",)
 
 
 @click.command()
-@click.argument("result", type=click.Path(dir_okay=False))
+@click.argument("result")
 def rerun(result):
     """Repeat the run that wrote RESULT (a JSON or CSV result file) from its provenance
     record and check that it gives the same numbers.
@@ -58,6 +58,8 @@ def rerun(result):
     from regensus import __version__
     from regensus.output.provenance import read_provenance
 
+    if not result.strip():
+        raise checks.invalid("RESULT", result, "must be a non-empty path")
     path = Path(result)
     record, kind = read_provenance(path)
     if record["version"] != __version__:

@@ -31,6 +31,7 @@ import numpy as np
 
 from regensus import checks
 from regensus.errors import DataFileError
+from regensus.input_files import UnreadableFile, read_input_bytes
 
 __all__ = [
     "BUILTIN_CYCLE_NAMES",
@@ -308,16 +309,11 @@ class _CsvRows:
 def _read_text(path: Path, fail) -> str:
     try:
         # utf-8-sig: spreadsheet programs often write a byte-order mark before the header.
-        with open(path, newline="", encoding="utf-8-sig") as handle:
-            return handle.read()
-    except FileNotFoundError:
-        raise fail("", None, "must exist") from None
-    except IsADirectoryError:
-        raise fail("", None, "must be a CSV file (it is a directory)") from None
+        return read_input_bytes(path, "a CSV file").decode("utf-8-sig")
+    except UnreadableFile as exc:
+        raise fail("", None, exc.rule) from None
     except UnicodeDecodeError as exc:
         raise fail("", None, f"must be UTF-8 text ({exc.reason} at byte {exc.start})") from None
-    except OSError as exc:
-        raise fail("", None, f"must be readable ({exc.strerror or exc})") from None
 
 
 def _header_row(reader, fail) -> tuple[list[str], int]:

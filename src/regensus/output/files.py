@@ -10,6 +10,7 @@ into every JSON and CSV file.
 from __future__ import annotations
 
 import csv
+import errno
 import io
 import json
 import math
@@ -143,6 +144,14 @@ def check_output_dir(path: str | Path) -> Path:
         created in) is not a writable directory.
     """
     out = Path(path)
+    if out.is_symlink() and not out.exists():  # exists() follows the link: it leads nowhere
+        try:
+            os.stat(out)
+        except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                raise _bad_out(out, "must be a directory (it is a loop of symbolic "
+                                    "links)") from None
+        raise _bad_out(out, "must be a directory (it is a symbolic link to nothing)")
     if out.exists() and not out.is_dir():
         raise _bad_out(out, "must be a directory (it is a file)")
     probe = out

@@ -26,6 +26,7 @@ from pathlib import Path
 
 from regensus import checks
 from regensus.errors import InputError
+from regensus.input_files import UnreadableFile, read_input_bytes
 
 __all__ = ["CSV_PREFIX", "HTML_ID", "current", "recording", "make_record", "comment_line",
            "html_block", "read_provenance", "request_identity",
@@ -200,10 +201,12 @@ def read_provenance(path: str | Path, name: str = "RESULT") -> tuple[dict, str]:
     if kind not in ("json", "csv"):
         raise checks.invalid(name, target, "must be a .json or .csv result file regensus wrote")
     try:
-        text = target.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise checks.invalid(name, target, f"must be a readable text file "
-                             f"({getattr(exc, 'strerror', None) or exc})") from None
+        text = read_input_bytes(target, f"a .{kind} file").decode("utf-8")
+    except UnreadableFile as exc:
+        raise checks.invalid(name, target, exc.rule) from None
+    except UnicodeDecodeError as exc:
+        raise checks.invalid(name, target, f"must be UTF-8 text ({exc.reason} at byte "
+                             f"{exc.start})") from None
     raw = _json_record(text, target, name) if kind == "json" else _csv_record(text, target, name)
     if raw is None:
         raise checks.invalid(name, target, "must hold the provenance record regensus "
