@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from regensus import checks
 
-__all__ = ["MAX_MEMORY_BYTES", "MAX_SAMPLES", "MAX_SPEEDS", "MAX_TOTAL_SAMPLES",
+__all__ = ["MAX_MEMORY_BYTES", "MAX_SAMPLES", "MAX_SPEEDS", "MAX_TOTAL_SAMPLES", "MAX_WORKERS",
            "check_sample_count"]
 
 #: Largest number of samples one run may ask for in memory-bound callers (about 8 h at 1 kHz).
@@ -26,6 +26,10 @@ MAX_MEMORY_BYTES = 4 * 2**30
 #: Most speeds of one sine-road study (about 70 us per speed and model with the exact steady
 #: state: 100,000 speeds take about 20 s; the dense curve of Fig. 10 has 591).
 MAX_SPEEDS = 100_000
+
+#: Most worker processes one Monte Carlo run may ask for: more than any machine's cores do no
+#: work (the default is one per core, at most 8), and a typo such as 10**30 is refused.
+MAX_WORKERS = 256
 
 
 def check_sample_count(n: int, what: str) -> int:

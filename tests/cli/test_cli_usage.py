@@ -58,7 +58,7 @@ VALUE_ERRORS = [
      "figure = 16: must be one of 7, 8, 9, 10, 11, 12, 13, 14, 15, 17"),
     (["figure", "7"], "--out = (not given): must name the directory the figures are written to, "
                       "e.g. --out figures"),
-    (["reproduce", "--workers", "0", "--out", "{tmp}"], "--workers = 0: must be an integer >= 1"),
+    (["reproduce", "--workers", "0", "--out", "{tmp}"], "--workers = 0: must be an integer from 1 to 256"),
     (["reproduce"], "--out = (not given): must name the directory the results are written to, "
                     "e.g. --out results"),
 ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import click
 
 from regensus import checks
+from regensus.limits import MAX_WORKERS
 from regensus.cli.common import common_options, not_given, resume_option
 
 __all__ = ["figure", "reproduce"]
@@ -95,7 +96,7 @@ def reproduce(ctx, realizations, seed, workers, quiet):
     from regensus.studies.specs import MonteCarloSpec
 
     if workers is not None:  # here, so the message names the option
-        checks.integer("--workers", workers, minimum=1)
+        checks.integer("--workers", workers, minimum=1, maximum=MAX_WORKERS)
     monte_carlo = MonteCarloSpec(realizations, seed, workers=workers)
     if ctx.out is None:
         raise not_given("--out", "must name the directory the results are written to, "

@@ -93,9 +93,10 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
     study = road_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
                        progress=bar.update)
     bar.close()
-    data, lines = _road_report(study, speed, tracks, seed)
+    # The study's speed, not the option's text: -0 is shown as 0.
+    data, lines = _road_report(study, study.speed_m_per_s, tracks, seed)
     data["warnings"] = ctx.warn(study.warnings)
-    ctx.finish(data, lines, lambda out: _write_road_files(out, study, data, speed))
+    ctx.finish(data, lines, lambda out: _write_road_files(out, study, data, study.speed_m_per_s))
 
 
 def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from regensus import checks
+from regensus.limits import MAX_WORKERS
 from regensus.errors import InputError
 from regensus.excitation.cycle_data import canonical_cycle_name
 from regensus.excitation.cycles import DrivingCycle, load_cycle
@@ -346,5 +347,8 @@ class MonteCarloSpec(_FieldsDict):
         _set(self, "seed", check_seed(self.seed))
         _set(self, "confidence", check_confidence(self.confidence))
         if self.workers is not None:
-            _set(self, "workers", checks.integer("workers", self.workers, minimum=1))
+            # More processes than realizations or cores do no work; a limit keeps a typo
+            # such as 10**30 from being taken in silence.
+            _set(self, "workers", checks.integer("workers", self.workers, minimum=1,
+                                                 maximum=MAX_WORKERS))
 
