@@ -103,7 +103,7 @@ def test_run_started_on_the_harmonic_steady_state_stays_on_it(params, name, freq
     # reduce=False: the exact path; the default reduction is compared with it below.
     run = TimeDomainSimulator(model, step, reduce=False).run(
         wheel_inputs(model, road, speed, t), x0=phasor.real, keep_series=False)
-    p_time = np.array([run.mean_power_per_rsa_w[c] for c in model.corner_names])
+    p_time = np.array([run.mean_per_rsa_power_w[c] for c in model.corner_names])
     p_freq = response.mean_harvested_power_w[0] * sampled ** 2
     # What is left: the input's harmonics at (kN +- 1) f and the small transient they start,
     # O(1/N^2) of the fundamental's effect at most; up to 1.6e-6 is seen, the bound is 2e-5.
@@ -128,8 +128,8 @@ def test_scaling_the_road_by_a_scales_every_energy_by_a_squared(params, name, sp
     for field in ENERGY_FIELDS:
         assert abs(getattr(scaled.energy, field) - a ** 2 * getattr(one.energy, field)) \
             <= 1e-9 * a ** 2 * scale, field
-    for corner, power in one.mean_power_per_rsa_w.items():
-        assert abs(scaled.mean_power_per_rsa_w[corner] / (a ** 2 * power) - 1) < 1e-9
+    for corner, power in one.mean_per_rsa_power_w.items():
+        assert abs(scaled.mean_per_rsa_power_w[corner] / (a ** 2 * power) - 1) < 1e-9
 
 
 @examples(0.25)
@@ -142,8 +142,8 @@ def test_full_model_on_one_track_is_two_half_models_in_the_time_domain(params, s
     # reduce=False: the full 4-wheel system, not the simulator's reduction of equal wheels.
     p_full = TimeDomainSimulator(full, step, reduce=False).run_drive(road, speed, 1.5)
     for full_corner, half_corner in (("FL", "F"), ("FR", "F"), ("RL", "R"), ("RR", "R")):
-        assert abs(p_full.mean_power_per_rsa_w[full_corner]
-                   / p_half.mean_power_per_rsa_w[half_corner] - 1) < 1e-7
+        assert abs(p_full.mean_per_rsa_power_w[full_corner]
+                   / p_half.mean_per_rsa_power_w[half_corner] - 1) < 1e-7
     for field in ENERGY_FIELDS:
         reference = 2 * getattr(p_half.energy, field)
         assert abs(getattr(p_full.energy, field) - reference) <= 1e-7 * abs(2 * p_half.energy.road_work_j)
@@ -206,7 +206,7 @@ def test_expected_power_equals_the_simulated_mean_over_one_road_period(params, n
     expected = expected_power(model, spectrum, speed)
     assert abs(run.mean_total_power_w / expected.total_w - 1) < 1e-2
     for corner, value in expected.per_rsa_w.items():
-        assert abs(run.mean_power_per_rsa_w[corner] / value - 1) < 1e-2, corner
+        assert abs(run.mean_per_rsa_power_w[corner] / value - 1) < 1e-2, corner
 
 
 #: Found by the steady-state property above (HYPOTHESIS_PROFILE=thorough) with the default
@@ -243,8 +243,8 @@ def test_reduced_simulation_equals_the_full_one(params, speed, seed):
     reduced = TimeDomainSimulator(model, step).run_drive(road, speed, 5.0)
     exact = TimeDomainSimulator(model, step, reduce=False).run_drive(road, speed, 5.0)
     total = exact.mean_total_power_w
-    for corner, power in exact.mean_power_per_rsa_w.items():
-        assert abs(reduced.mean_power_per_rsa_w[corner] - power) < 1e-9 * total, corner
+    for corner, power in exact.mean_per_rsa_power_w.items():
+        assert abs(reduced.mean_per_rsa_power_w[corner] - power) < 1e-9 * total, corner
     assert reduced.energy.relative_imbalance < 1e-9
     scale = abs(exact.energy.road_work_j)
     for field in ENERGY_FIELDS:

@@ -132,7 +132,7 @@ def test_sine_mean_power_per_rsa_matches_frequency_domain(sine_runs, name, speed
     model, f, t, k0, run, response = sine_runs(name, speed)
     assert run.averaging_start_s == pytest.approx(t[k0], abs=1e-9)
     assert run.averaging_stop_s == pytest.approx(t[-1], abs=1e-9)
-    p_time = np.array([run.mean_power_per_rsa_w[c] for c in model.corner_names])
+    p_time = np.array([run.mean_per_rsa_power_w[c] for c in model.corner_names])
     p_freq = response.mean_harvested_power_w[0]
     assert np.all(p_freq > 0)
     # The brief's tolerance: 0.5 %; the sampled input makes it ~1.6e-4 at 200 samples/period.
@@ -248,7 +248,7 @@ def test_simulate_function_equals_simulator(models):
     inputs = wheel_inputs(model, SINE, 5.0, t)
     a = simulate(model, inputs, averaging_start_s=0.5)
     b = TimeDomainSimulator(model, 1e-3).run(inputs, averaging_start_s=0.5)
-    assert a.mean_power_per_rsa_w == pytest.approx(b.mean_power_per_rsa_w, rel=1e-12)
+    assert a.mean_per_rsa_power_w == pytest.approx(b.mean_per_rsa_power_w, rel=1e-12)
     assert a.energy.harvested_j == pytest.approx(b.energy.harvested_j, rel=1e-12)
     np.testing.assert_allclose(a.final_state, b.final_state, rtol=1e-12, atol=1e-15)
 
@@ -374,9 +374,9 @@ def half_random(models, random_road_one_track):
 
 
 def _same_totals(a, b, rel=1e-12):
-    assert a.mean_power_per_rsa_w.keys() == b.mean_power_per_rsa_w.keys()
-    for c in a.mean_power_per_rsa_w:
-        assert a.mean_power_per_rsa_w[c] == pytest.approx(b.mean_power_per_rsa_w[c], rel=rel)
+    assert a.mean_per_rsa_power_w.keys() == b.mean_per_rsa_power_w.keys()
+    for c in a.mean_per_rsa_power_w:
+        assert a.mean_per_rsa_power_w[c] == pytest.approx(b.mean_per_rsa_power_w[c], rel=rel)
     assert a.mean_total_power_w == pytest.approx(b.mean_total_power_w, rel=rel)
     for term in TERMS:
         x, y = getattr(a.energy, term), getattr(b.energy, term)
@@ -555,7 +555,7 @@ def test_reduced_simulation_equals_full_state_simulation(x0):
         scale = max(np.max(np.abs(reference)), 1e-300)
         assert np.max(np.abs(a.series[name] - series)) <= 1e-9 * scale, name
     for c in model.corner_names:
-        assert a.mean_power_per_rsa_w[c] == pytest.approx(b.mean_power_per_rsa_w[c], rel=1e-9)
+        assert a.mean_per_rsa_power_w[c] == pytest.approx(b.mean_per_rsa_power_w[c], rel=1e-9)
     for key, value in b.energy.to_dict().items():
         if key != "relative_imbalance":
             assert a.energy.to_dict()[key] == pytest.approx(value, rel=1e-9, abs=1e-12)
@@ -610,7 +610,7 @@ def test_streamed_drive_equals_array_run():
     a = sim.run(wheel_inputs(model, road, cycle, time_s), x0="equilibrium", keep_series=True)
     b = sim.run_drive(road, cycle, duration, x0="equilibrium", keep_series=True, chunk_size=7000)
     for c in model.corner_names:
-        assert b.mean_power_per_rsa_w[c] == pytest.approx(a.mean_power_per_rsa_w[c], rel=1e-12)
+        assert b.mean_per_rsa_power_w[c] == pytest.approx(a.mean_per_rsa_power_w[c], rel=1e-12)
     assert b.energy.harvested_j == pytest.approx(a.energy.harvested_j, rel=1e-12)
     np.testing.assert_allclose(b.series["stroke_FR_m"], a.series["stroke_FR_m"], rtol=0, atol=1e-15)
     assert b.energy.relative_imbalance < 1e-9

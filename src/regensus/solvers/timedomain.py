@@ -118,7 +118,7 @@ class TimeDomainResult:
         ``stroke_rate_<c>_m_per_s``, ``current_<c>_a``, ``voltage_<c>_v``,
         ``tyre_force_<c>_n``, ``harvested_power_<c>_w``, ``total_harvested_power_w``,
         body accelerations (``heave_acceleration_m_per_s2``, ...).
-    mean_power_per_rsa_w : dict of str to float
+    mean_per_rsa_power_w : dict of str to float
         Exact time mean of R_e I^2 over the averaging interval [W].
     mean_total_power_w : float
         Their sum [W].
@@ -137,7 +137,7 @@ class TimeDomainResult:
     step_s: float
     time_s: np.ndarray | None
     series: dict
-    mean_power_per_rsa_w: dict
+    mean_per_rsa_power_w: dict
     mean_total_power_w: float
     averaging_start_s: float
     averaging_stop_s: float
@@ -421,7 +421,7 @@ class TimeDomainSimulator:
             step_s=self.step_s,
             time_s=t0 + self.step_s * np.arange(n_samples) if keep_series else None,
             series=self._series(result.outputs, n_samples) if keep_series else {},
-            mean_power_per_rsa_w=per_rsa,
+            mean_per_rsa_power_w=per_rsa,
             mean_total_power_w=float(sum(per_rsa.values())),
             averaging_start_s=t0 + result.interval.start_s,
             averaging_stop_s=t0 + result.interval.stop_s,

@@ -343,7 +343,7 @@ def _cycle_energies_j(run) -> tuple[float, ...]:
     power over the averaging interval times its length is the RSA's energy over the run.
     """
     length = run.averaging_stop_s - run.averaging_start_s
-    per_rsa = [run.mean_power_per_rsa_w[c] * length for c in run.corner_names]
+    per_rsa = [run.mean_per_rsa_power_w[c] * length for c in run.corner_names]
     return (run.energy.harvested_j, sum(run.window_harvested_j), *per_rsa,
             *[0.0] * (_MAX_CORNERS - len(per_rsa)))
 

@@ -201,5 +201,5 @@ _MAX_CORNERS = 4
 
 def _mean_powers_w(run) -> tuple[float, ...]:
     """The run's mean total power, then each RSA's (padded with zeros to four) [W]."""
-    per_rsa = [run.mean_power_per_rsa_w[c] for c in run.corner_names]
+    per_rsa = [run.mean_per_rsa_power_w[c] for c in run.corner_names]
     return (run.mean_total_power_w, *per_rsa, *[0.0] * (_MAX_CORNERS - len(per_rsa)))

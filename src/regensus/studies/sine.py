@@ -237,7 +237,7 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
             simulators[step] = TimeDomainSimulator(model, step)
         inputs = wheel_inputs(model, road, speed, time_s)
         run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False)
-        per_rsa[k] = [run.mean_power_per_rsa_w[c] for c in model.corner_names]
+        per_rsa[k] = [run.mean_per_rsa_power_w[c] for c in model.corner_names]
         imbalance[k] = run.energy.relative_imbalance
         averaging[k] = n_window * step
         case_done()
