@@ -143,7 +143,8 @@ BAD_POSITIVE = [0.0, -1.0, math.nan, math.inf, -math.inf]
 
 
 def test_every_key_has_a_rule():
-    covered = set(POSITIVE_VEHICLE + NON_NEGATIVE_VEHICLE) | {"cog_to_front_axle_m", "cog_to_left_track_m"}
+    covered = set(POSITIVE_VEHICLE + NON_NEGATIVE_VEHICLE) | {"cog_to_front_axle_m", "cog_to_left_track_m",
+                                                               "max_stroke_m"}
     assert covered == set(VehicleParameters.keys())
     covered = set(POSITIVE_HARVESTER + EFFICIENCIES) | {"loss_damping_n_s_per_m"}
     assert covered == set(HarvesterParameters.keys())
@@ -154,6 +155,18 @@ def test_every_key_has_a_rule():
 def test_vehicle_positive(key, value):
     with pytest.raises(ParameterError, match=rf"^vehicle\.{key} = .*: must lie in \[[^,]+, [^\]]+\]"):
         VehicleParameters().with_values(**{key: value})
+
+
+@pytest.mark.parametrize("value", BAD_POSITIVE + [1.0000001, 1e300])
+def test_max_stroke_refused_outside_its_range_in_one_line(value):
+    # 0 is refused too: an allowed travel of nothing is exceeded all the time.
+    with pytest.raises(ParameterError) as info:
+        VehicleParameters().with_values(max_stroke_m=value)
+    text = str(info.value)
+    assert text.startswith("vehicle.max_stroke_m = ") and ": must lie in (0, 1] m (" in text
+    assert "\n" not in text
+    assert VehicleParameters().max_stroke_m == 0.1
+    assert VehicleParameters().with_values(max_stroke_m=1.0).max_stroke_m == 1.0
 
 
 @pytest.mark.parametrize("key", POSITIVE_HARVESTER)

@@ -29,11 +29,12 @@ from regensus.parameters import (
 from regensus.solvers.frequency import power_transmissibility
 
 FREQUENCIES_HZ = np.geomspace(0.05, 200.0, 60)
-#: Lengths and efficiencies are bounded by geometry and by 1, not by the calibrate bracket.
+#: Lengths and efficiencies are bounded by geometry and by 1, not by the calibrate bracket
+#: (the allowed stroke by what a suspension travels).
 NOT_SCALED = {"vehicle.wheelbase_m", "vehicle.track_width_m", "harvester.planet_radius_m",
               "harvester.equivalent_radius_m", "harvester.rotor_radius_m",
               "harvester.efficiency_top_plate", "harvester.efficiency_planetary",
-              "harvester.efficiency_generator"}
+              "harvester.efficiency_generator", "vehicle.max_stroke_m"}
 
 
 def _with(dotted: str, value) -> ParameterSet:

@@ -86,6 +86,11 @@ class VehicleParameters(ParameterSection):
         (default) means half the wheelbase.
     cog_to_left_track_m : float or None
         Lateral distance from the COG to the left wheels; ``None`` means half the track.
+    max_stroke_m : float
+        Allowed suspension travel either side of static equilibrium, default 0.1 m, in
+        (0, 1] m. The stroke is measured from static equilibrium, positive in compression
+        (wheel towards body); the working-space exceedance is the fraction of time
+        ``|stroke| > max_stroke_m``. It changes no motion, only that figure of merit.
     """
 
     SECTION = "vehicle"
@@ -103,6 +108,7 @@ class VehicleParameters(ParameterSection):
     roll_inertia_kg_m2: float = 574.0
     cog_to_front_axle_m: float | None = None
     cog_to_left_track_m: float | None = None
+    max_stroke_m: float = 0.1
 
     def __post_init__(self) -> None:
         check_in_range("vehicle", self)

@@ -86,6 +86,10 @@ VALID_RANGES: dict[str, ValidRange] = {
     "vehicle.track_width_m": ValidRange(0.1, 5.0, "m", "a bench rig to a mining truck"),
     "vehicle.pitch_inertia_kg_m2": ValidRange(1e-3, 1e7, "kg m^2", _MASS),
     "vehicle.roll_inertia_kg_m2": ValidRange(1e-3, 1e7, "kg m^2", _MASS),
+    # Open at 0: an allowed travel of 0 is exceeded all the time; 1 m either side is beyond
+    # any road vehicle's suspension (a car's is about 0.1 m, an off-road truck's 0.3 m).
+    "vehicle.max_stroke_m": ValidRange(0.0, 1.0, "m", "travel either side of equilibrium, above "
+                                       "0; 1 m is beyond any road vehicle's", low_open=True),
     "harvester.top_plate_mass_kg": ValidRange(1e-3, 1e3, "kg", "a gram to a tonne"),
     "harvester.planet_gear_mass_kg": ValidRange(1e-5, 100.0, "kg", "a 10 mg gear to 100 kg"),
     "harvester.coil_resistance_ohm": ValidRange(1e-3, 1e6, "ohm", "a thick coil to a fine one"),
