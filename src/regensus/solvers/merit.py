@@ -91,6 +91,11 @@ class Comfort:
         Wk-weighted RMS vertical acceleration at the seat [m/s^2].
     seat_comfort_band : str or None
         Annex C's band of that value.
+    vibration_dose_value_m_per_s1_75, seat_vibration_dose_value_m_per_s1_75 : float or None
+        Simulated runs only: ``(int a_w^4 dt)^(1/4)`` over the averaging window [m/s^1.75],
+        at the COG and at the seat (None otherwise).
+    crest_factor, seat_crest_factor : float or None
+        Simulated runs only: ``max |a_w| / RMS(a_w)`` over the window [-] (0 for a_w = 0).
     """
 
     body_acceleration_rms_m_per_s2: float
@@ -101,6 +106,10 @@ class Comfort:
     seat_m: tuple | None
     seat_weighted_acceleration_rms_m_per_s2: float | None
     seat_comfort_band: str | None
+    vibration_dose_value_m_per_s1_75: float | None = None
+    crest_factor: float | None = None
+    seat_vibration_dose_value_m_per_s1_75: float | None = None
+    seat_crest_factor: float | None = None
 
 
 @dataclass(frozen=True)
@@ -165,6 +174,9 @@ class EnergyFlow:
         Harvested in the loads R_e, all RSAs.
     harvested_per_rsa_w : dict of str to float
         Harvested per RSA, by corner name.
+    stored_change_w : float
+        Change of the stored energy over the averaging window divided by its length [W]: 0
+        in a steady state; a simulated run's ``road_input_w = dissipated_w + stored_change_w``.
     """
 
     road_input_w: float
@@ -174,6 +186,7 @@ class EnergyFlow:
     coil_w: float
     harvested_w: float
     harvested_per_rsa_w: dict
+    stored_change_w: float = 0.0
 
     @property
     def dissipated_w(self) -> float:
@@ -196,13 +209,15 @@ class FiguresOfMerit:
     ----------
     model_name : str
         The model.
-    kind : {"random", "harmonic"}
-        Expected values on a random road (Gaussian probabilities), or the exact means over a
-        period of a harmonic response.
+    kind : {"random", "harmonic", "simulated"}
+        Expected values on a random road (Gaussian probabilities), the exact means over a
+        period of a harmonic response, or the statistics of one simulated run's averaging
+        window (counted fractions; :mod:`regensus.solvers.simulated_merit`).
     speed_m_per_s : float or None
-        The constant speed [m/s] (None for a harmonic excitation given by frequency).
+        The constant speed [m/s] (None for a harmonic excitation given by frequency and for
+        a simulated run, whose caller knows its drive).
     frequency_hz : float or None
-        The excitation frequency of a harmonic response [Hz] (None on a random road).
+        The excitation frequency of a harmonic response [Hz] (None otherwise).
     comfort : Comfort
     road_holding : RoadHolding
     working_space : WorkingSpace

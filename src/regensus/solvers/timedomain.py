@@ -18,6 +18,7 @@ with stored energy 1/2 q'^T M q' + 1/2 k_s |S q|^2 + 1/2 k_t |E q - y|^2 + 1/2 L
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -30,9 +31,12 @@ from regensus import checks
 from regensus.excitation.wheel_inputs import WheelInputs, drive_sampler_function, identical_wheel_groups
 from regensus.model.assembly import SuspensionModel
 from regensus.model.energy import energy_forms
-from regensus.solvers.lti import DEFAULT_CHUNK_SIZE, IntervalIntegrals, LTIResult, LTISimulator, reachable_basis
+from regensus.solvers.lti import (DEFAULT_CHUNK_SIZE, IntervalIntegrals, LTIResult, LTISimulator,
+                                  OutputObserver, reachable_basis)
+from regensus.solvers.merit import FiguresOfMerit
+from regensus.solvers.simulated_merit import MeritAccumulator, MeritRequest
 
-__all__ = ["EnergyAccount", "TimeDomainResult", "TimeDomainSimulator", "simulate"]
+__all__ = ["EnergyAccount", "MeritRequest", "TimeDomainResult", "TimeDomainSimulator", "simulate"]
 
 
 @dataclass(frozen=True)
@@ -130,6 +134,9 @@ class TimeDomainResult:
         State at the last sample.
     window_harvested_j : tuple of float
         Harvested energy of all RSAs in each requested window [J].
+    merit : FiguresOfMerit or None
+        The figures of merit over the averaging interval (``kind = "simulated"``) when the
+        run was asked for them (``merit=``), else None.
     """
 
     model_name: str
@@ -144,6 +151,7 @@ class TimeDomainResult:
     energy: EnergyAccount
     final_state: np.ndarray
     window_harvested_j: tuple = ()
+    merit: FiguresOfMerit | None = None
 
 
 class _ReducedSystem(NamedTuple):
@@ -152,6 +160,7 @@ class _ReducedSystem(NamedTuple):
     simulator: LTISimulator
     forms: dict
     basis: np.ndarray
+    extend: np.ndarray  # w = extend @ w_r on the extended vectors [x; u; d]
 
 
 class _Plan(NamedTuple):
@@ -162,6 +171,7 @@ class _Plan(NamedTuple):
     inputs: Any
     x0: Any
     lift: np.ndarray | None  # x = lift @ x_solver, None when the full state is simulated
+    extend: np.ndarray | None = None  # w = extend @ w_solver, None for the full state
 
 
 class TimeDomainSimulator:
@@ -221,7 +231,8 @@ class TimeDomainSimulator:
         return -np.linalg.solve(ss.A, ss.B @ u0)
 
     def run(self, inputs, x0=None, averaging_start_s: float = 0.0, keep_series: bool = True,
-            chunk_size: int | None = None, harvest_windows_s=()) -> TimeDomainResult:
+            chunk_size: int | None = None, harvest_windows_s=(),
+            merit: MeritRequest | bool | None = None) -> TimeDomainResult:
         """Simulate the model under sampled wheel inputs.
 
         Parameters
@@ -244,6 +255,12 @@ class TimeDomainSimulator:
         harvest_windows_s : sequence of (start_s, stop_s)
             Extra intervals (times from the first sample, snapped to samples) whose exact
             harvested energy (all RSAs) is reported in ``window_harvested_j``; default none.
+        merit : MeritRequest or bool, optional
+            Also compute the figures of merit over the averaging interval
+            (:mod:`regensus.solvers.simulated_merit`) into ``TimeDomainResult.merit``: a
+            :class:`MeritRequest` (seat, allowed stroke) or True for the defaults. Default
+            None (off: the run costs what it did). Needs a step of at most 1.25 ms (the Wk
+            filter) and an `averaging_start_s` of 0 or at least 3.9 s (its start-up).
 
         Returns
         -------
@@ -265,11 +282,12 @@ class TimeDomainSimulator:
         if known_groups is None and self._reduce and nc > 1:
             known_groups = _identical_wheels(u, nc)
         return self._simulate(u, u.shape[0], t0, known_groups, x0, averaging_start_s, keep_series,
-                              chunk_size, harvest_windows_s)
+                              chunk_size, harvest_windows_s, merit)
 
     def run_drive(self, road, speed, duration_s: float, x0=None, start_m: float | None = None,
                   averaging_start_s: float = 0.0, keep_series: bool = False,
-                  chunk_size: int | None = None, harvest_windows_s=()) -> TimeDomainResult:
+                  chunk_size: int | None = None, harvest_windows_s=(),
+                  merit: MeritRequest | bool | None = None) -> TimeDomainResult:
         """Drive along `road` at `speed` for `duration_s`, generating wheel inputs as it goes.
 
         The wheel inputs are made chunk by chunk through the same road-to-wheel path as
@@ -285,7 +303,7 @@ class TimeDomainSimulator:
             Constant speed [m/s] or a speed trace.
         duration_s : float
             Drive length [s]; samples at ``k * step_s`` up to it.
-        x0, averaging_start_s, chunk_size, harvest_windows_s
+        x0, averaging_start_s, chunk_size, harvest_windows_s, merit
             As in :meth:`run`.
         start_m : float, optional
             Road position of the front axle at t = 0 (default: rear axle at the road origin).
@@ -304,7 +322,7 @@ class TimeDomainSimulator:
         source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
         groups = identical_wheel_groups(self.model, getattr(road, "n_tracks", 1)) if self._reduce else None
         return self._simulate(source, n_samples, 0.0, groups, x0, averaging_start_s, keep_series,
-                              chunk_size or DEFAULT_CHUNK_SIZE, harvest_windows_s)
+                              chunk_size or DEFAULT_CHUNK_SIZE, harvest_windows_s, merit)
 
     def _check_wheel_inputs(self, inputs: WheelInputs) -> None:
         """Refuse wheel inputs sampled at another step or made for another model."""
@@ -317,9 +335,11 @@ class TimeDomainSimulator:
                                  f"{self.model.corner_names}")
 
     def _simulate(self, u, n_samples: int, t0: float, known_groups, x0, averaging_start_s,
-                  keep_series: bool, chunk_size: int | None, harvest_windows_s) -> TimeDomainResult:
+                  keep_series: bool, chunk_size: int | None, harvest_windows_s,
+                  merit=None) -> TimeDomainResult:
         """Shared core of :meth:`run` (array input) and :meth:`run_drive` (callable input)."""
         start_index = self._averaging_index(averaging_start_s, n_samples)
+        accumulator = self._merit_accumulator(merit, start_index, n_samples)
         windows = self._harvest_windows(harvest_windows_s, n_samples)
         if isinstance(x0, str):
             if x0 != "equilibrium":
@@ -330,11 +350,46 @@ class TimeDomainSimulator:
         kwargs = {} if chunk_size is None else {"chunk_size": chunk_size}
         if callable(u):
             kwargs["n_samples"] = n_samples
-        result = plan.simulator.simulate(plan.inputs, plan.x0, quadratic_forms=plan.forms,
+        forms = plan.forms
+        if accumulator is not None:
+            forms, kwargs["observer"] = self._merit_forms(plan, accumulator)
+        result = plan.simulator.simulate(plan.inputs, plan.x0, quadratic_forms=forms,
                                          integrate_from_index=start_index,
                                          windows=[(0, None)] + windows,
                                          keep_outputs=keep_series, **kwargs)
-        return self._result(result, n_samples, t0, keep_series, plan.lift)
+        out = self._result(result, n_samples, t0, keep_series, plan.lift)
+        if accumulator is None:
+            return out
+        return dataclasses.replace(out, merit=_merit(accumulator, result.interval))
+
+    def _merit_accumulator(self, merit, start_index: int, n_samples: int) -> MeritAccumulator | None:
+        """The accumulator of the run's figures of merit, or None when none are asked for."""
+        if merit is None or merit is False:
+            return None
+        request = MeritRequest() if merit is True else merit
+        if not isinstance(request, MeritRequest):
+            raise checks.invalid("merit", merit, "must be a MeritRequest, True or None")
+        start_s = start_index * self.step_s
+        settle = MeritAccumulator.settling_s()
+        if 0 < start_s < settle:
+            raise checks.invalid("averaging_start_s", start_s,
+                                 f"must be 0 or >= {settle:.3g} s with figures of merit (the "
+                                 f"Wk weighting filter's start-up must decay before averaging)")
+        return MeritAccumulator(self.model, request, self.step_s, start_index, n_samples - 1)
+
+    def _merit_forms(self, plan: _Plan, accumulator: MeritAccumulator) -> tuple[dict, OutputObserver]:
+        """The plan's forms plus each merit output's square, and the observer of the outputs.
+
+        On a reduced system the output rows are mapped onto its extended vector like the
+        energy forms (``w = extend @ w_r``), so the outputs are those of the full state.
+        """
+        rows = accumulator.rows if plan.extend is None else accumulator.rows @ plan.extend
+        forms = dict(plan.forms)
+        for name, row in zip(accumulator.names, rows):
+            forms[f"merit:{name}"] = np.outer(row, row)
+        n = plan.simulator.discrete.n_states
+        m = plan.simulator.discrete.n_inputs
+        return forms, OutputObserver(rows[:, :n], rows[:, n:n + m], accumulator.observe)
 
     def _averaging_index(self, averaging_start_s, n_samples: int) -> int:
         """The sample the mean powers start from."""
@@ -375,7 +430,8 @@ class TimeDomainSimulator:
         first = [g[0] for g in groups]
         columns = first + [nc + i for i in first]
         inputs = partial(_input_columns, u, columns) if callable(u) else u[:, columns]
-        return _Plan(reduced.simulator, reduced.forms, inputs, x0_reduced, reduced.basis)
+        return _Plan(reduced.simulator, reduced.forms, inputs, x0_reduced, reduced.basis,
+                     reduced.extend)
 
     def _reduced_system(self, groups: tuple) -> _ReducedSystem | None:
         """Simulator of the states reachable when the grouped wheels share their inputs.
@@ -406,7 +462,7 @@ class TimeDomainSimulator:
         M[ns:ns + 2 * nc, r:r + 2 * ng] = Pu
         M[ns + 2 * nc:, r + 2 * ng:] = Pu
         forms = {name: M.T @ Q @ M for name, Q in self._forms.items()}
-        self._reduced[groups] = _ReducedSystem(lti, forms, U)
+        self._reduced[groups] = _ReducedSystem(lti, forms, U, M)
         return self._reduced[groups]
 
     def _result(self, result: LTIResult, n_samples: int, t0: float, keep_series: bool,
@@ -480,6 +536,14 @@ def _energy_account(whole: IntervalIntegrals, corner_names: Sequence[str]) -> En
         stored_initial_j=whole.start_values["stored_energy"],
         stored_final_j=whole.stop_values["stored_energy"],
     )
+
+
+def _merit(accumulator: MeritAccumulator, interval: IntervalIntegrals) -> FiguresOfMerit:
+    """The figures of merit over the averaging interval, from its exact means and the stream."""
+    means = interval.means
+    stored = interval.stop_values["stored_energy"] - interval.start_values["stored_energy"]
+    return accumulator.figures([means[f"merit:{n}"] for n in accumulator.names], means,
+                               stored / interval.duration_s)
 
 
 def simulate(model: SuspensionModel, inputs: WheelInputs, x0=None, averaging_start_s: float = 0.0,

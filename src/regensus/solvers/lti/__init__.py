@@ -21,7 +21,7 @@ Modules, in the order a run uses them:
 from regensus.solvers.lti.discretize import DEFAULT_CONDITION_LIMIT, METHODS, DiscreteFOH, ModalBasis
 from regensus.solvers.lti.moments import IntervalIntegrals, output_quadratic_form
 from regensus.solvers.lti.reduce import reachable_basis
-from regensus.solvers.lti.simulate import LTIResult, LTISimulator, simulate_lti
+from regensus.solvers.lti.simulate import LTIResult, LTISimulator, OutputObserver, simulate_lti
 from regensus.solvers.lti.stream import DEFAULT_CHUNK_SIZE
 
 __all__ = [
@@ -33,6 +33,7 @@ __all__ = [
     "IntervalIntegrals",
     "LTIResult",
     "LTISimulator",
+    "OutputObserver",
     "simulate_lti",
     "output_quadratic_form",
     "reachable_basis",

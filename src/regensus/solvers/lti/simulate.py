@@ -10,10 +10,10 @@ quadratic forms (:mod:`~regensus.solvers.lti.moments`).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -33,7 +33,31 @@ from regensus.solvers.lti.validate import (
     symmetric_form,
 )
 
-__all__ = ["LTIResult", "LTISimulator", "simulate_lti"]
+__all__ = ["LTIResult", "LTISimulator", "OutputObserver", "simulate_lti"]
+
+
+class OutputObserver(NamedTuple):
+    """Extra outputs ``z_k = C x_k + D u_k`` handed, chunk by chunk, to a callback.
+
+    For statistics of outputs that must stream (memory not growing with the run), e.g.
+    filters carried across chunks or counts: ``callback(first, z)`` is called once per chunk
+    in order, with ``z`` of shape (L, q) the outputs at samples ``first .. first + L - 1``
+    (the first call holds sample 0 alone). ``z`` is a reused buffer: copy what must outlive
+    the call.
+
+    Attributes
+    ----------
+    C : ndarray, shape (q, n)
+        Against the state.
+    D : ndarray, shape (q, m)
+        Against the input.
+    callback : callable
+        ``callback(first: int, z: ndarray)``.
+    """
+
+    C: np.ndarray
+    D: np.ndarray
+    callback: Callable[[int, np.ndarray], None]
 
 
 @dataclass(frozen=True, eq=False)
@@ -210,6 +234,7 @@ class LTISimulator:
         keep_outputs: bool = True,
         keep_states: bool = False,
         chunk_size: int = DEFAULT_CHUNK_SIZE,
+        observer: OutputObserver | None = None,
     ) -> LTIResult:
         """Simulate from ``x0`` under the FOH input ``u``.
 
@@ -238,6 +263,8 @@ class LTISimulator:
             are kept, and memory does not grow with the run length.
         chunk_size : int
             Samples per processing chunk.
+        observer : OutputObserver, optional
+            Extra outputs streamed to a callback chunk by chunk (default none).
 
         Returns
         -------
@@ -257,6 +284,8 @@ class LTISimulator:
         if quadratic_forms is not None or windows is not None:
             moments = MomentAccumulator(disc.n_states, disc.n_inputs, [(start, None)] + extra)
         run = _Run(self, x0, total, chunk_size, moments, keep_outputs, keep_states)
+        if observer is not None:
+            run.observe(observer)
         for chunk in source:
             run.feed(chunk)
         run.close(start, extra)
@@ -320,7 +349,14 @@ class _Run:
         self.u_last: np.ndarray | None = None
         self.d_first: np.ndarray | None = None
         self.d_last: np.ndarray | None = None
+        self.observer: tuple | None = None
         self._allocate(min(chunk_size, total) if total is not None else chunk_size)
+
+    def observe(self, observer: OutputObserver) -> None:
+        """Stream the observer's outputs, its rows taken onto the propagated coordinates."""
+        C = real_matrix("observer.C", observer.C, (None, self.n))
+        D = real_matrix("observer.D", observer.D, (C.shape[0], self.m))
+        self.observer = ((C @ self.prop.T).T.copy(), D.T.copy(), observer.callback)
 
     def _allocate(self, capacity: int) -> None:
         """Buffers reused by every chunk of up to `capacity` steps."""
@@ -350,6 +386,9 @@ class _Run:
         xi_new = stacked[:self.n]  # (n, L): samples count .. count + L - 1
         self.prop.advance(self.xi, pairs, xi_new, self.ws)
         self._store(stacked, chunk)
+        if self.observer is not None:
+            CT, DT, callback = self.observer
+            callback(self.count, xi_new.T @ CT + chunk @ DT)
         self._slopes(pairs)
         if self.moments is not None:
             self._accumulate(pairs, xi_new)
@@ -365,6 +404,9 @@ class _Run:
             self.outputs.put(0, y0[None, :])
         if self.states is not None:
             self.states.put(0, self.x0[None, :])
+        if self.observer is not None:
+            CT, DT, callback = self.observer
+            callback(0, (self.xi @ CT + self.u_first @ DT)[None, :])
         self.u_last = self.u_first
         self.count = 1
         return chunk[1:]
