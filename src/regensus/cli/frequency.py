@@ -16,6 +16,11 @@ __all__ = ["calibrate", "freq", "params"]
 
 _PARAMETER_SECTIONS = ("vehicle", "harvester", "derived")
 
+#: ``--quantity`` choices: :data:`regensus.studies.frequency.QUANTITIES`, spelled here so that
+#: ``regensus --help`` does not load the studies (a test keeps the two equal).
+QUANTITY_CHOICES = ("power", "body_acceleration", "weighted_body_acceleration", "tyre_force",
+                    "stroke")
+
 
 # --- params ------------------------------------------------------------------------------
 
@@ -136,15 +141,65 @@ def _cog_parameters(ctx, cog):
 
 
 def _transmissibility_dict(r) -> dict:
+    """One model's JSON object: today's keys for power, `transmissibility` otherwise."""
+    if not hasattr(r, "quantity"):  # a PowerTransmissibility
+        return {
+            "model": r.model_name,
+            "excited_wheel": r.excitation,
+            "quantity": "power",
+            "unit": "W/m^2",
+            "frequency_hz": r.frequency_hz,
+            "per_rsa_w_per_m2": r.per_rsa_w_per_m2,
+            "total_w_per_m2": r.total_w_per_m2,
+            "peaks": [{"frequency_hz": p.frequency_hz, "total_w_per_m2": p.total_w_per_m2}
+                      for p in r.peaks],
+        }
     return {
         "model": r.model_name,
         "excited_wheel": r.excitation,
+        "quantity": r.quantity,
+        "unit": r.unit,
         "frequency_hz": r.frequency_hz,
-        "per_rsa_w_per_m2": r.per_rsa_w_per_m2,
-        "total_w_per_m2": r.total_w_per_m2,
-        "peaks": [{"frequency_hz": p.frequency_hz, "total_w_per_m2": p.total_w_per_m2}
-                  for p in r.peaks],
+        "transmissibility": r.curves,
+        "peaks": {key: [{"frequency_hz": p.frequency_hz, "transmissibility": p.transmissibility}
+                        for p in peaks] for key, peaks in r.peaks.items()},
     }
+
+
+def _peaks_line(name: str, r) -> str:
+    """The text line of one model's peaks."""
+    if not hasattr(r, "quantity"):
+        peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
+        return f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}"
+    curves = "; ".join(f"{key} " + (", ".join(f"{p.frequency_hz:.3f} Hz: {p.transmissibility:.6g}"
+                                              for p in peaks) or "none")
+                       for key, peaks in r.peaks.items())
+    return (f"{name:8s} wheel {r.excitation} excited; {r.quantity} [{r.unit}] peaks "
+            f"(highest first): {curves}")
+
+
+def _write_quantity(out, results: dict, cog, quantity: str) -> str:
+    """CSV and PNG of a quantity other than power (``freq_<model>[_cog_<p>]_<quantity>``)."""
+    from regensus.output import merit_plots, plots
+    from regensus.output.files import save_figure, write_csv
+    from regensus.studies.frequency import QUANTITY_COLUMN_UNITS
+
+    suffix = f"_cog_{cog}" if cog else ""
+    unit = QUANTITY_COLUMN_UNITS[quantity]
+    for name, r in results.items():
+        columns = {"frequency_hz": r.frequency_hz}
+        columns.update({f"{key}_{unit}": values for key, values in r.curves.items()})
+        write_csv(out / f"freq_{name}{suffix}_{quantity}.csv", columns,
+                  f"{name} model, wheel {r.excitation} excited: |{quantity}| per metre of road "
+                  f"amplitude [{r.unit}]")
+        fig = merit_plots.plot_output_transmissibility(r)
+        save_figure(fig, out / f"freq_{name}{suffix}_{quantity}.png")
+        plots.close(fig)
+    if tuple(results) == MODEL_NAMES:
+        fig = merit_plots.plot_output_models(results)
+        save_figure(fig, out / f"freq_models{suffix}_{quantity}.png")
+        plots.close(fig)
+    return f"wrote CSV and PNG files to {out}"
 
 
 def _write_freq(out, f, results: dict, cog) -> str:
@@ -213,9 +268,13 @@ def _coarse_grid_warnings(models_by_name: dict, f) -> list[str]:
 @click.option("--cog", type=click.Choice(("centre", "a", "b", "c"), case_sensitive=False), default=None,
               help="COG position of Fig. 11 (a right, b front, c front right; by half the "
                    "distance from the centre). Explicit distances: --set vehicle.cog_to_front_axle_m=...")
+@click.option("--quantity", type=click.Choice(QUANTITY_CHOICES), default="power",
+              show_default=True,
+              help="What is transmitted: harvested power [W/m^2], body acceleration "
+                   "[(m/s^2)/m] (Wk-weighted or not), tyre force [N/m] or stroke [m/m].")
 @common_options
-def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
-    """Power output transmissibility [W/m^2] per RSA and in total (Figs 7, 8, 12, 13).
+def freq(ctx, model_name, wheel, fmin, fmax, points, cog, quantity):
+    """Transmissibility per RSA: harvested power [W/m^2] (Figs 7, 8, 12, 13) or another output.
 
     \f
     Parameters
@@ -232,9 +291,12 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
         Number of frequencies; default 2501.
     cog : {"centre", "a", "b", "c"} or None
         COG position of Fig. 11; None keeps the parameters' COG.
+    quantity : str
+        One of :data:`QUANTITY_CHOICES`; default ``"power"``.
     """
     from regensus.model.assembly import build_model
     from regensus.solvers.frequency import frequency_grid, power_transmissibility
+    from regensus.studies.frequency import QUANTITY_UNITS, output_transmissibility
 
     f = _decimal_grid(frequency_grid(fmin, fmax, points))
     params = _cog_parameters(ctx, cog)
@@ -247,20 +309,21 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog):
         model = build_model(name, params)
         if wheel is not None:
             model.corner_index(wheel)  # validates the name for this model
-        results[name] = power_transmissibility(model, f, wheel=wheel)
+        results[name] = (power_transmissibility(model, f, wheel=wheel) if quantity == "power"
+                         else output_transmissibility(model, quantity, f, wheel=wheel))
         built[name] = model
     if len(names) == 1:
         data = _transmissibility_dict(results[names[0]])
     else:
-        data = {"frequency_hz": f, **{n: _transmissibility_dict(r) for n, r in results.items()}}
+        data = {"frequency_hz": f, "quantity": quantity, "unit": QUANTITY_UNITS[quantity],
+                **{n: _transmissibility_dict(r) for n, r in results.items()}}
     if cog is not None:
         data["cog"] = cog
-    lines = []
-    for name, r in results.items():
-        peaks = ", ".join(f"{p.frequency_hz:.3f} Hz: {p.total_w_per_m2:.6g} W/m^2" for p in r.peaks)
-        lines.append(f"{name:8s} wheel {r.excitation} excited; peaks (highest first): {peaks}")
+    lines = [_peaks_line(name, r) for name, r in results.items()]
     data["warnings"] = ctx.warn(_coarse_grid_warnings(built, f))
-    ctx.finish(data, lines, lambda out: _write_freq(out, f, results, cog))
+    write = ((lambda out: _write_freq(out, f, results, cog)) if quantity == "power" else
+             (lambda out: _write_quantity(out, results, cog, quantity)))
+    ctx.finish(data, lines, write)
 
 
 # --- calibrate ---------------------------------------------------------------------------
