@@ -32,7 +32,6 @@ USAGE_ERRORS = [
      "--tracks = '3': must be an integer from 1 to 2 (see 'regensus road --help')"),
     (["calibrate"], "--target-peak-hz = (not given): must be given (see 'regensus calibrate --help')"),
     (["figure"], "numbers = (not given): must be given (see 'regensus figure --help')"),
-    (["figure", "7", "x"], "numbers = 'x': must be an integer (see 'regensus figure --help')"),
     (["freq", "--fmin"], "--fmin = (not given): must be followed by a value (see 'regensus freq --help')"),
     (["params", "--json=1"],
      "--json = (a value): must be given without a value (a flag) (see 'regensus params --help')"),
@@ -55,7 +54,9 @@ VALUE_ERRORS = [
     (["sine", "--speeds", "1,x"],
      "--speeds = '1,x': must be comma-separated speeds in m/s, e.g. 1,5,10 ('x' is not a number)"),
     (["figure", "16", "--out", "{tmp}"],
-     "figure = 16: must be one of 7, 8, 9, 10, 11, 12, 13, 14, 15, 17"),
+     "figure = 16: must be one of 7, 8, 9, 10, 11, 12, 13, 14, 15, 17, tradeoff"),
+    (["figure", "7", "x"], "figure = 'x': must be one of 7, 8, 9, 10, 11, 12, 13, 14, 15, 17, "
+                           "tradeoff"),
     (["figure", "7"], "--out = (not given): must name the directory the figures are written to, "
                       "e.g. --out figures"),
     (["reproduce", "--workers", "0", "--out", "{tmp}"], "--workers = 0: must be an integer from 1 to 256"),

@@ -8,11 +8,32 @@ from regensus import checks
 from regensus.limits import MAX_WORKERS
 from regensus.cli.common import common_options, not_given, resume_option
 
-__all__ = ["figure", "reproduce"]
+__all__ = ["FigureKey", "figure", "reproduce"]
+
+
+class FigureKey(click.ParamType):
+    """A figure by number (``7``, typed as digits) or by name (``tradeoff``): digits become
+    an int, anything else stays text; which exist is checked by the figure registry."""
+
+    name = "figure"
+
+    def convert(self, value, param, ctx):
+        """The int of a digit string, else the text itself.
+
+        Parameters
+        ----------
+        value : str or int
+            As typed.
+        param, ctx
+            click's parameter and context.
+        """
+        if isinstance(value, str) and value.strip().isdigit() and value.strip().isascii():
+            return int(value.strip())
+        return value
 
 
 @click.command()
-@click.argument("numbers", nargs=-1, type=int, required=True)
+@click.argument("numbers", nargs=-1, type=FigureKey(), required=True)
 @click.option("--realizations", type=int, default=100, show_default=True,
               help="Road realizations for Fig. 17 (>= 2).")
 @click.option("--seed", type=int, default=1, show_default=True)
@@ -20,15 +41,16 @@ __all__ = ["figure", "reproduce"]
 @common_options
 @resume_option
 def figure(ctx, numbers, realizations, seed, quiet):
-    """Make figures of the paper by number (7-15, 17): PNG, SVG and CSV into --out.
+    """Make figures of the paper by number (7-15, 17), or 'tradeoff': PNG, SVG and CSV into --out.
 
     \f
     Parameters
     ----------
     ctx : Context
         The common options (``--out`` is required).
-    numbers : tuple of int
-        Figure numbers of the paper.
+    numbers : tuple of int or str
+        Figure numbers of the paper, or names of the figures it does not have
+        (``tradeoff``).
     realizations : int
         Road realizations for Fig. 17 (>= 2); default 100.
     seed : int
@@ -62,7 +84,8 @@ def figure(ctx, numbers, realizations, seed, quiet):
                                     "csv": str(out / result.csv.name), "caption": result.caption}
     bar.close()
     ctx.emit({"figures": written},
-             "\n".join(f"Fig. {k}: {v['png']}, {v['svg']}, {v['csv']}" for k, v in written.items()))
+             "\n".join(f"{'Fig. ' if k.isdigit() else ''}{k}: {v['png']}, {v['svg']}, {v['csv']}"
+                       for k, v in written.items()))
 
 
 @click.command()

@@ -128,8 +128,10 @@ def _arguments(command: click.Command, record: dict, path: Path) -> list[str]:
             value = _cycle_file(record, value, path)
         if isinstance(param, click.Argument):
             values = list(value) if isinstance(value, (list, tuple)) else [value]
-            if param.name == "numbers" and path.stem.startswith("fig"):
-                values = [v for v in values if f"fig{int(v):02d}" == path.stem] or values
+            if param.name == "numbers":  # figure: only the figure of the file
+                from regensus.output.figures import figure_stem
+
+                values = [v for v in values if figure_stem(v) == path.stem] or values
             args += [_text(v) for v in values]
         elif value is None:
             continue

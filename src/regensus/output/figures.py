@@ -1,9 +1,10 @@
 """The paper's figures: run the study behind each, write its PNG, SVG and CSV.
 
-Each figure is one function registered under its number (:data:`FIGURES` says what each
-shows); :func:`make_figure` runs it and writes ``figNN.png``, ``figNN.svg`` and
-``figNN.csv`` (the numbers behind it; columns in ``docs/cli.md``) into the output
-directory, each written then renamed. Studies that several figures share run once, in a
+Each figure is one function registered under its number, or for a figure the paper does
+not have, its name (:data:`FIGURES` says what each shows); :func:`make_figure` runs it and
+writes ``figNN.png``, ``figNN.svg`` and ``figNN.csv`` (``NAME.png`` ... for a named one;
+the numbers behind it, columns in ``docs/cli.md``) into the output directory, each written
+then renamed. Studies that several figures share run once, in a
 :class:`StudyCache`.
 """
 
@@ -25,10 +26,16 @@ from regensus.parameters import ParameterSet
 from regensus.studies.specs import MonteCarloSpec
 
 __all__ = ["FIGURES", "FigureOutput", "check_figure_number", "make_figure", "StudyCache",
-           "SINE_CURVE_SPEEDS_M_PER_S"]
+           "SINE_CURVE_SPEEDS_M_PER_S", "TRADEOFF_SPEEDS_M_PER_S", "TRADEOFF_CLASSES",
+           "figure_stem"]
 
-#: Figure numbers this module makes, with what each shows (filled by the registry below).
-FIGURES: dict[int, str] = {}
+#: Figures this module makes, with what each shows (filled by the registry below): the
+#: paper's by number, the others (``tradeoff``) by name.
+FIGURES: dict[int | str, str] = {}
+
+#: Speeds [m/s] and ISO 8608 classes of the trade-off figure: 5 to 40 m/s in steps of 1 m/s.
+TRADEOFF_SPEEDS_M_PER_S = np.arange(5, 41) * 1.0
+TRADEOFF_CLASSES = ("A", "B", "C", "D", "E")
 
 #: Speeds of Fig. 10's exact steady-state curve [m/s]: 0.5 to 30 m/s in steps of 0.05 m/s
 #: (591 speeds), so the curve resolves the peak near 8.6 m/s and passes through the paper's
@@ -126,6 +133,25 @@ class StudyCache:
             speeds_m_per_s=SINE_CURVE_SPEEDS_M_PER_S, amplitude_m=self.sine_amplitude_m,
             wavelength_m=self.sine_wavelength_m, method="frequency", parameters=self.parameters))
 
+    def merit_grid(self):
+        """Expected figures of merit of every model on the default road
+        (:class:`~regensus.studies.specs.RoadSpec`: one track, 0.011 to 2.83 cycle/m) at
+        :data:`TRADEOFF_SPEEDS_M_PER_S` on :data:`TRADEOFF_CLASSES`: model name -> class ->
+        tuple of :class:`~regensus.solvers.merit.FiguresOfMerit`, one per speed (the
+        trade-off figure and the report's energy flow)."""
+        from regensus.model.assembly import build_model
+        from regensus.solvers.merit import expected_merit_grid
+        from regensus.studies.specs import RoadSpec
+
+        def build():
+            spec = RoadSpec(TRADEOFF_CLASSES[0])
+            return {name: expected_merit_grid(
+                build_model(name, self.parameters), spec.spectrum(), TRADEOFF_SPEEDS_M_PER_S,
+                TRADEOFF_CLASSES, n_tracks=spec.tracks,
+                max_stroke_m=self.parameters.vehicle.max_stroke_m) for name in MODEL_NAMES}
+
+        return self.get("merit_grid", build)
+
     def cycles(self):
         """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
         from regensus.studies.cycle import cycle_study
@@ -141,17 +167,17 @@ class FigureOutput:
 
     Parameters
     ----------
-    number : int
-        The paper's figure number.
+    number : int or str
+        The paper's figure number, or the name of a figure the paper does not have.
     png, svg, csv : Path
         The written image files and the CSV of the numbers behind the figure.
     caption : str
-        Starts with ``Fig. N:``.
+        Starts with ``Fig. N:`` (a named figure: with what it shows).
     data : dict
         Key numbers of the figure (``summary.json``).
     """
 
-    number: int
+    number: int | str
     png: Path
     svg: Path
     csv: Path
@@ -169,11 +195,11 @@ class _Drawn:
     data: dict
 
 
-_MAKERS: dict[int, Callable[[StudyCache], _Drawn]] = {}
+_MAKERS: dict[int | str, Callable[[StudyCache], _Drawn]] = {}
 
 
-def _figure(number: int, description: str):
-    """Register the decorated function as the maker of figure `number`."""
+def _figure(number: int | str, description: str):
+    """Register the decorated function as the maker of figure `number` (or name)."""
     def register(make):
         FIGURES[number] = description
         _MAKERS[number] = make
@@ -181,34 +207,48 @@ def _figure(number: int, description: str):
     return register
 
 
-def check_figure_number(number: int) -> int:
+def check_figure_number(number: int | str) -> int | str:
     """`number` if it is a figure this tool makes (a key of :data:`FIGURES`).
 
     Parameters
     ----------
-    number : int
-        The paper's figure number (Fig. 16 is the paper's flow diagram, so it is not made).
+    number : int or str
+        The paper's figure number (Fig. 16 is the paper's flow diagram, so it is not made),
+        or the name of a figure the paper does not have (``"tradeoff"``).
 
     Returns
     -------
-    int
+    int or str
 
     Raises
     ------
     regensus.errors.InputError
-        ``figure = 99: must be one of 7, 8, ..., 17``.
+        ``figure = 99: must be one of 7, 8, ..., 17, tradeoff``.
     """
-    if isinstance(number, bool) or not isinstance(number, numbers.Integral) or number not in FIGURES:
+    known = (not isinstance(number, bool) and isinstance(number, (numbers.Integral, str))
+             and number in FIGURES)
+    if not known:
         raise checks.invalid("figure", number, f"must be one of {', '.join(str(k) for k in FIGURES)}")
-    return int(number)
+    return number if isinstance(number, str) else int(number)
 
 
-def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
+def figure_stem(number: int | str) -> str:
+    """The file name of a figure without extension: ``fig07`` by number, ``tradeoff`` by name.
+
+    Parameters
+    ----------
+    number : int or str
+        A key of :data:`FIGURES`.
+    """
+    return number if isinstance(number, str) else f"fig{number:02d}"
+
+
+def make_figure(number: int | str, out: Path, cache: StudyCache) -> FigureOutput:
     """Run the study behind figure `number` and write its PNG, SVG and CSV.
 
     Parameters
     ----------
-    number : int
+    number : int or str
         A key of :data:`FIGURES`.
     out : Path
         Existing, writable output directory.
@@ -226,7 +266,7 @@ def make_figure(number: int, out: Path, cache: StudyCache) -> FigureOutput:
     """
     number = check_figure_number(number)
     drawn = _MAKERS[number](cache)
-    stem = f"fig{number:02d}"
+    stem = figure_stem(number)
     png = save_figure(drawn.figure, out / f"{stem}.png")
     svg = save_figure(drawn.figure, out / f"{stem}.svg")
     plots.close(drawn.figure)
@@ -427,3 +467,41 @@ def _fig17(cache: StudyCache) -> _Drawn:
                   f"confidence interval; quarter x 4 and half x 2 scaled to the vehicle.",
                   {"realizations": study.realizations, "seed": study.seed,
                    "confidence": study.confidence})
+
+
+def _tradeoff_columns(grid) -> dict:
+    """One row per model, class and speed: each model's own figures under the flat names."""
+    from regensus.solvers.merit import FLAT_NAMES
+
+    rows = [(name, letter, figures) for name, by_class in grid.items()
+            for letter, cases in by_class.items() for figures in cases]
+    columns = {"model": [r[0] for r in rows], "road_class": [r[1] for r in rows],
+               "speed_m_per_s": [r[2].speed_m_per_s for r in rows]}
+    flats = [r[2].flat() for r in rows]
+    for key in FLAT_NAMES:
+        # Empty where a model has no such freedom (pitch of the quarter, roll of the half).
+        columns[key] = np.array(["" if f[key] is None else f[key] for f in flats], dtype=object)
+    return columns
+
+
+@_figure("tradeoff", "harvested power against Wk-weighted body acceleration and tyre load ratio, "
+                     "5 to 40 m/s, classes A to E, expected values")
+def _tradeoff(cache: StudyCache) -> _Drawn:
+    from regensus.model.assembly import VEHICLE_SCALE
+    from regensus.output import merit_plots
+
+    grid = cache.merit_grid()
+    k = int(np.flatnonzero(TRADEOFF_SPEEDS_M_PER_S == 20.0)[0])
+    data = {name: {letter: {"speed_m_per_s": 20.0, **grid[name][letter][k].flat()}
+                   for letter in TRADEOFF_CLASSES} for name in grid}
+    v = TRADEOFF_SPEEDS_M_PER_S
+    caption = (f"Trade-off: harvested power against ride comfort and road holding: expected values (from "
+               f"the road PSD, one track) of the quarter, half and full models on ISO 8608 "
+               f"classes {', '.join(TRADEOFF_CLASSES)} at {v.size} speeds from {v[0]:g} to "
+               f"{v[-1]:g} m/s; (a) the ISO 2631-1 Wk-weighted RMS vertical body acceleration "
+               f"at the COG, with the Annex C comfort bands, (b) the largest ratio of the RMS "
+               f"dynamic tyre force to the static corner load. Power scaled to a vehicle "
+               f"({', '.join(f'{s} x {n}' for n, s in VEHICLE_SCALE.items() if s != 1)}); the "
+               f"CSV has each model's own values.")
+    return _Drawn(merit_plots.plot_tradeoff(grid, VEHICLE_SCALE), _tradeoff_columns(grid),
+                  caption, data)
