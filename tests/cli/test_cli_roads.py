@@ -342,12 +342,19 @@ def test_road_checks_every_option_without_realizations(capsys, args, contains):
 # --------------------------------------------------------------------------------------------
 
 
+MERIT_GROUPS = ("comfort", "road_holding", "working_space", "energy_flow_w")
+
+
 def test_road_json_numbers_unchanged(capsys):
     """Printed by the command before the study specifications, with the same options (the
     interval's ends are the log-scale interval's, issue 9; every other number is unchanged)."""
     data = run_json(capsys, "road", "--model", "quarter", "--road-class", "B", "--speed", "12",
                     "--realizations", "3", "--seed", "9", "--duration", "5", "--step", "5e-4",
                     "--tracks", "2")
+    # The figures of merit (issue 10) came after; the powers are as before.
+    merit = MERIT_GROUPS + tuple(f"{g}_simulated" for g in MERIT_GROUPS)
+    assert set(merit) <= set(data["quarter"]) and data.pop("max_stroke_m") == 0.1
+    data["quarter"] = {k: v for k, v in data["quarter"].items() if k not in merit}
     assert data == {
         "road_class": "B", "speed_m_per_s": 12.0, "tracks": 2,
         "quarter": {"expected_total_power_w": 0.04539424407742414,

@@ -55,7 +55,9 @@ def test_rerun_road_expected_values(tmp_path, capsys):
     n = sum(1 for _ in _numbers(json.loads((out / "road.json").read_text())))
     assert stdout == f"same numbers: {n} values in road.json match (max relative difference 0)\n"
     code, stdout, _ = run(capsys, "rerun", out / "road.csv")
-    assert code == 0 and stdout.startswith("same numbers: 6 values in road.csv match")
+    # vehicle_scale and expected_total_power_w, and the 13 flat figures of merit of each model
+    # but the quarter model's pitch and roll and the half model's roll (empty cells).
+    assert code == 0 and stdout.startswith("same numbers: 42 values in road.csv match")
 
 
 def _numbers(data):

@@ -145,9 +145,9 @@ def test_both_studies_drive_through_the_shared_set_up(monkeypatch):
     seen = []
     original = DriveSetup.monte_carlo
 
-    def spy(self, measure, monte_carlo, progress=None):
+    def spy(self, measure, monte_carlo, progress=None, merit=None):
         seen.append(tuple(d.name for d in self.drives))
-        return original(self, measure, monte_carlo, progress)
+        return original(self, measure, monte_carlo, progress, merit)
 
     monkeypatch.setattr(drive_module.DriveSetup, "monte_carlo", spy)
     runs = MonteCarloSpec(2, seed=3, workers=1)

@@ -12,6 +12,8 @@ import click
 from regensus import checks
 from regensus.cli.common import (MODEL_OPTION, band, common_options, models, resume_option,
                                  road_options)
+from regensus.cli.merit import (merit_columns, merit_json, merit_line, parse_seat,
+                                seat_option)
 
 __all__ = ["cycle", "road"]
 
@@ -37,10 +39,11 @@ def _road_spec(road_class, tracks, n_min, n_max):
               help="Monte Carlo simulation step [s] (default 1e-3, finer when the road "
                    "content at this speed needs it).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@seat_option
 @common_options
 @resume_option
 def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
-         confidence, step_s, quiet):
+         confidence, step_s, quiet, seat):
     """Expected harvested power at constant speed on an ISO 8608 road (and a Monte Carlo
     estimate with its confidence interval).
 
@@ -71,6 +74,8 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
         Monte Carlo simulation step [s]; None for 1 ms or finer.
     quiet : bool
         No progress bar.
+    seat : str or None
+        ``X,Y``: a seat forward and left of the COG [m] for its weighted acceleration.
     """
     from regensus.studies.montecarlo import check_confidence, check_seed
     from regensus.studies.road import road_study
@@ -80,6 +85,7 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
         raise checks.invalid("--realizations", realizations,
                              "must be 0 (expected value only) or >= 2")
     road_spec = _road_spec(road_class, tracks, n_min, n_max)
+    seat_m = parse_seat(seat, ctx.parameters)
     # Every option is checked, so a typo is reported whether or not realizations are asked
     # for (the averaging time, step, seed and level only matter to a Monte Carlo run).
     drive = DriveSpec(speed_m_per_s=speed, duration_s=duration, step_s=step_s)
@@ -91,7 +97,7 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
         monte_carlo = None
     bar = ctx.progress_bar(realizations, "realizations", quiet)
     study = road_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
-                       progress=bar.update)
+                       progress=bar.update, seat_m=seat_m)
     bar.close()
     # The study's speed, not the option's text: -0 is shown as 0.
     data, lines = _road_report(study, study.speed_m_per_s, tracks, seed)
@@ -101,6 +107,8 @@ def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations,
 
 def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, list[str]]:
     """The road command's JSON object and text lines."""
+    from regensus.studies.merits import flat_figures, merit_groups
+
     data = {"road_class": study.road_class, "speed_m_per_s": study.speed_m_per_s,
             "tracks": tracks}
     lines = [f"ISO 8608 class {study.road_class} at {speed:g} m/s ({tracks} track(s)); each "
@@ -118,12 +126,27 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
             line += (f"; Monte Carlo {r.mean_total_power_w:.6g} W, {100 * study.confidence:g} % CI "
                      f"[{r.ci_low_w:.6g}, {r.ci_high_w:.6g}] over {study.realizations} roads")
         line += f"  (x{r.vehicle_scale} = {r.vehicle_scale * r.expected_total_power_w:.6g} W per vehicle)"
+        expected = merit_groups(r.expected_merit)
+        simulated = None if r.simulated_merit is None else r.simulated_merit.groups
+        entry.update(merit_json(expected, simulated))
         data[name] = entry
-        lines.append(line)
+        lines += [line, "           " + merit_line(flat_figures(expected), expected["comfort"],
+                                                   "expected")]
+        if simulated is not None:
+            lines.append("           " + merit_line(_means(r.simulated_merit.flat),
+                                                    _means(simulated["comfort"]), "Monte Carlo"))
+    if study.seat_m is not None:
+        data["seat_m"] = list(study.seat_m)
+    data["max_stroke_m"] = study.max_stroke_m
     if study.realizations:
         data.update(realizations=study.realizations, seed=seed, duration_s=study.duration_s,
                     transient_s=study.transient_s)
     return data, lines
+
+
+def _means(values: dict) -> dict:
+    """Intervals (and texts) as their means: for a text line."""
+    return {k: getattr(v, "mean", v) for k, v in values.items()}
 
 
 def _write_road_files(out, study, data: dict, speed: float) -> str:
@@ -137,9 +160,14 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
     columns = {"model": names, "vehicle_scale": [x.vehicle_scale for x in r],
                "expected_total_power_w": [x.expected_total_power_w for x in r]}
     mc = study.realizations > 0
+    columns.update(merit_columns([x.expected_merit.flat() for x in r]))
     if mc:
         columns.update(mean_total_power_w=[x.mean_total_power_w for x in r],
                        ci_low_w=[x.ci_low_w for x in r], ci_high_w=[x.ci_high_w for x in r])
+    if mc and r[0].simulated_merit is not None:
+        for which, prefix in (("mean", "mean_"), ("low", "ci_low_"), ("high", "ci_high_")):
+            flats = [{k: getattr(v, which) for k, v in x.simulated_merit.flat.items()} for x in r]
+            columns.update(merit_columns(flats, prefix))
     write_csv(out / "road.csv", columns, f"class {study.road_class} at {speed:g} m/s; "
               f"each model's own total")
     fig = plots.plot_model_powers(

@@ -465,7 +465,8 @@ class DriveSetup:
                              track_width_m=self.track_width_m)
 
     def realization(self, seed: np.random.SeedSequence,
-                    measure: Callable[[TimeDomainResult], Sequence[float]]) -> np.ndarray:
+                    measure: Callable[[TimeDomainResult], Sequence[float]],
+                    merit=None) -> np.ndarray:
         """Drive every model along every drive over one road realization.
 
         Parameters
@@ -474,6 +475,9 @@ class DriveSetup:
             The realization's seed.
         measure : callable
             ``measure(run)`` picks the numbers kept of one simulated drive (a few floats).
+        merit : MeritRequest, optional
+            Each run also computes its figures of merit (``run.merit``) for `measure`
+            (:class:`regensus.solvers.timedomain.MeritRequest`); default None, power only.
 
         Returns
         -------
@@ -486,22 +490,23 @@ class DriveSetup:
             row = []
             for j, model in enumerate(self.models):
                 inputs = sampler.inputs(model, road, evaluated, reuse_buffers=True)
+                extra = {} if merit is None else {"merit": merit}  # power only costs as before
                 run = self._simulator(j, drive.step_s).run(
                     inputs, x0="equilibrium", averaging_start_s=drive.averaging_start_s,
-                    keep_series=False, harvest_windows_s=drive.stop_windows_s)
+                    keep_series=False, harvest_windows_s=drive.stop_windows_s, **extra)
                 row.append(measure(run))
             out.append(row)
         return np.array(out, dtype=float)
 
     def monte_carlo(self, measure: Callable[[TimeDomainResult], Sequence[float]],
-                    monte_carlo: MonteCarloSpec, progress: Callable[[int, int], None] | None = None
-                    ) -> np.ndarray:
+                    monte_carlo: MonteCarloSpec, progress: Callable[[int, int], None] | None = None,
+                    merit=None) -> np.ndarray:
         """Every realization of the Monte Carlo run, in order.
 
         Parameters
         ----------
-        measure : callable
-            ``measure(run)`` picks the numbers kept of one simulated drive.
+        measure, merit
+            As in :meth:`realization`.
         monte_carlo : MonteCarloSpec
             Realizations, seed and workers.
         progress : callable, optional
@@ -522,7 +527,7 @@ class DriveSetup:
                 progress(k, n)
 
         self._build()  # here, after the check, so the forked workers share them
-        rows = run_realizations(lambda seed: self.realization(seed, measure), monte_carlo.seed,
+        rows = run_realizations(lambda seed: self.realization(seed, measure, merit), monte_carlo.seed,
                                 n, work.workers, done)
         return np.array(rows)
 

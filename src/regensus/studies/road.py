@@ -1,4 +1,11 @@
-"""Constant speed on an ISO 8608 road: expected power, and a Monte Carlo check of it."""
+"""Constant speed on an ISO 8608 road: expected power and figures of merit, and a Monte
+Carlo check of them.
+
+The expected figures of merit (comfort, road holding, working space, energy flow) are exact
+from the PSD (:func:`regensus.solvers.merit.expected_merit`, with the road's tracks and
+coherence, the speed, the seat and ``vehicle.max_stroke_m``); with realizations the
+simulated ones are Monte Carlo means with intervals (:mod:`regensus.studies.merits`).
+"""
 
 from __future__ import annotations
 
@@ -12,9 +19,13 @@ import numpy as np
 from regensus import checks
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
+from regensus.model.outputs import check_body_point
+from regensus.solvers.merit import FiguresOfMerit, expected_merit
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.drive import DriveSetup, build_models
 from regensus.studies.montecarlo import confidence_interval, separation_warnings
+from regensus.studies.merits import (MeritEstimate, merit_estimate, merit_vector,
+                                     simulated_merit_request)
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 __all__ = ["RoadModelResult", "RoadStudy", "road_study"]
@@ -44,6 +55,13 @@ class RoadModelResult:
     ci_low_w, ci_high_w : float, optional
         Monte Carlo: the confidence interval of that mean, on the log scale so never below
         zero (:func:`~regensus.studies.montecarlo.confidence_interval`) [W].
+    expected_merit : FiguresOfMerit, optional
+        The exact expected figures of merit from the PSD
+        (:func:`~regensus.solvers.merit.expected_merit`); its harvested power is
+        ``expected_total_power_w`` to rounding.
+    simulated_merit : MeritEstimate, optional
+        Monte Carlo: the simulated figures of merit, means with confidence intervals
+        (:func:`~regensus.studies.merits.merit_estimate`).
     """
 
     model_name: str
@@ -55,6 +73,8 @@ class RoadModelResult:
     mean_per_rsa_power_w: dict | None = None
     ci_low_w: float | None = None
     ci_high_w: float | None = None
+    expected_merit: FiguresOfMerit | None = None
+    simulated_merit: MeritEstimate | None = None
 
 
 @dataclass(frozen=True)
@@ -83,6 +103,11 @@ class RoadStudy:
         Monte Carlo: one line per pair of models whose vehicle-scaled intervals overlap,
         with the realizations that would separate them
         (:func:`~regensus.studies.montecarlo.separation_warnings`); default none.
+    seat_m : tuple of float or None, optional
+        The seat ``(x, y)`` forward and left of the COG [m] whose Wk-weighted acceleration
+        the comfort figures hold; default None.
+    max_stroke_m : float, optional
+        The allowed stroke of the working-space figures [m]; default 0.1.
     """
 
     results: dict
@@ -92,6 +117,8 @@ class RoadStudy:
     duration_s: float | None = None
     transient_s: float | None = None
     warnings: tuple = ()
+    seat_m: tuple | None = None
+    max_stroke_m: float = 0.1
 
     @property
     def road_class(self) -> str:
@@ -131,7 +158,8 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
                monte_carlo: MonteCarloSpec | None = None,
                models: str | Sequence[str] = MODEL_NAMES,
                parameters: ParameterSet | None = None,
-               progress: Callable[[int, int], None] | None = None) -> RoadStudy:
+               progress: Callable[[int, int], None] | None = None,
+               seat_m=None) -> RoadStudy:
     """Expected harvested power at a constant speed and, with a Monte Carlo spec, an estimate
     from the time-domain simulator with its confidence interval (log scale, never below 0).
 
@@ -155,6 +183,9 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
         Vehicle and harvester; default the paper's.
     progress : callable, optional
         ``progress(done, total)`` before the first realization and after each.
+    seat_m : sequence of two float, optional
+        A seat ``(x, y)`` on the body, metres forward and left of the COG, for its
+        Wk-weighted acceleration in the comfort figures; default none.
 
     Returns
     -------
@@ -170,28 +201,42 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
     params = parameters if parameters is not None else ParameterSet()
     spectrum = road.spectrum()
     model_objs = build_models(models, params)
+    seat = None if seat_m is None else check_body_point(model_objs[0], seat_m)
+    max_stroke = params.vehicle.max_stroke_m
     results = {}
     for model in model_objs:
         expected = expected_power(model, spectrum, drive.speed_m_per_s, road.tracks)
+        merit = expected_merit(model, spectrum, drive.speed_m_per_s, road.tracks, seat_m=seat,
+                               max_stroke_m=max_stroke)
         results[model.name] = RoadModelResult(
             model_name=model.name, vehicle_scale=VEHICLE_SCALE[model.name],
-            expected_total_power_w=expected.total_w, expected_per_rsa_power_w=expected.per_rsa_w)
+            expected_total_power_w=expected.total_w, expected_per_rsa_power_w=expected.per_rsa_w,
+            expected_merit=merit)
     if monte_carlo is None:
-        return RoadStudy(results=results, road=road, drive=drive)
+        return RoadStudy(results=results, road=road, drive=drive, seat_m=seat,
+                         max_stroke_m=max_stroke)
     setup = DriveSetup(road, [drive], model_objs, params)
-    rows = setup.monte_carlo(_mean_powers_w, monte_carlo, progress)[:, 0, :, :]
+    (prepared,) = setup.drives
+    request, merit_warning = simulated_merit_request(prepared.step_s, prepared.averaging_start_s,
+                                                     seat, max_stroke)
+    measure = _measured if request is not None else _mean_powers_w
+    rows = setup.monte_carlo(measure, monte_carlo, progress, merit=request)[:, 0, :, :]
     intervals = {}
     for j, model in enumerate(model_objs):
         ci = intervals[model.name] = confidence_interval(rows[:, j, 0], monte_carlo.confidence)
         per_rsa = {c: float(np.mean(rows[:, j, 1 + k])) for k, c in enumerate(model.corner_names)}
+        simulated = None if request is None else merit_estimate(
+            results[model.name].expected_merit, rows[:, j, 1 + _MAX_CORNERS:],
+            monte_carlo.confidence)
         results[model.name] = dataclasses.replace(
             results[model.name], realizations_w=rows[:, j, 0], mean_total_power_w=ci.mean,
-            mean_per_rsa_power_w=per_rsa, ci_low_w=ci.low, ci_high_w=ci.high)
-    (prepared,) = setup.drives
-    warnings = separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals})
+            mean_per_rsa_power_w=per_rsa, ci_low_w=ci.low, ci_high_w=ci.high,
+            simulated_merit=simulated)
+    warnings = [*separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals}),
+                *([merit_warning] if merit_warning else [])]
     return RoadStudy(results=results, road=road, drive=drive, monte_carlo=monte_carlo,
                      duration_s=prepared.averaging_s, transient_s=prepared.transient_s,
-                     warnings=tuple(warnings))
+                     warnings=tuple(warnings), seat_m=seat, max_stroke_m=max_stroke)
 
 
 #: Corners of the largest model: every model's measured row has this many per-RSA slots (a
@@ -203,3 +248,9 @@ def _mean_powers_w(run) -> tuple[float, ...]:
     """The run's mean total power, then each RSA's (padded with zeros to four) [W]."""
     per_rsa = [run.mean_per_rsa_power_w[c] for c in run.corner_names]
     return (run.mean_total_power_w, *per_rsa, *[0.0] * (_MAX_CORNERS - len(per_rsa)))
+
+
+def _measured(run) -> tuple[float, ...]:
+    """:func:`_mean_powers_w`, then the run's figures of merit
+    (:func:`~regensus.studies.merits.merit_vector`)."""
+    return (*_mean_powers_w(run), *merit_vector(run.merit))
