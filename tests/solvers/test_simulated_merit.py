@@ -333,3 +333,26 @@ def test_merit_off_by_default_and_bad_requests_refused():
         sim.run(inputs, merit=MeritRequest(seat_m=(5.0, 0.0)))
     with pytest.raises(InputError, match=r"^merit = "):
         sim.run(inputs, merit="yes")
+
+
+def test_run_drive_and_the_blocked_path_give_the_same_figures():
+    """The streamed drive (inputs made chunk by chunk) and the blocked propagation (no modal
+    basis) give the figures of the array run on the modal path, to rounding."""
+    model = build_model("half")
+    road = SineRoad(0.02, 3.0)
+    request = MeritRequest((0.5, 0.0), 0.01)
+    duration = 8.0
+    reference = TimeDomainSimulator(model, STEP_S).run(
+        wheel_inputs(model, road, SPEED, grid(duration)), averaging_start_s=4.0,
+        keep_series=False, merit=request).merit.flat()
+    drive = TimeDomainSimulator(model, STEP_S).run_drive(
+        road, SPEED, duration, averaging_start_s=4.0, chunk_size=1234, merit=request).merit
+    blocked = TimeDomainSimulator(model, STEP_S, method="blocked").run(
+        wheel_inputs(model, road, SPEED, grid(duration)), averaging_start_s=4.0,
+        keep_series=False, merit=request).merit
+    for figures in (drive, blocked):
+        got = figures.flat()
+        for name in FLAT_NAMES:
+            if reference[name] is not None:
+                assert got[name] == pytest.approx(reference[name], rel=1e-9, abs=1e-12), name
+    assert reference["stroke_exceedance_max"] > 0
