@@ -374,6 +374,10 @@ def test_cycle_json_numbers_unchanged(capsys, cycle_csv):
     intervals' ends are the log-scale intervals', issue 9; every other number is unchanged)."""
     data = run_json(capsys, "cycle", "--model", "quarter", "--cycle", cycle_csv, "--road-class",
                     "b", "--tracks", "2", "--realizations", "3", "--seed", "8")
+    # The figures of merit (issue 10) came after; the powers are as before.
+    merit = MERIT_GROUPS + tuple(f"{g}_simulated" for g in MERIT_GROUPS)
+    assert set(merit) <= set(data["quarter"]) and data.pop("max_stroke_m") == 0.1
+    data["quarter"] = {k: v for k, v in data["quarter"].items() if k not in merit}
     assert {k: v for k, v in data.items() if k != "quarter"} == {
         "cycle": "short", "road_class": "B", "realizations": 3, "seed": 8, "confidence": 0.99,
         "tracks": 2, "step_s": 0.00125, "duration_s": 28.0, "moving_time_s": 25.0,

@@ -144,6 +144,13 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
     return data, lines
 
 
+class _Groups:
+    """A road result's expected groups and simulated estimate, as a cycle case holds them."""
+
+    def __init__(self, expected_merit: dict, simulated_merit) -> None:
+        self.expected_merit, self.simulated_merit = expected_merit, simulated_merit
+
+
 def _means(values: dict) -> dict:
     """Intervals (and texts) as their means: for a text line."""
     return {k: getattr(v, "mean", v) for k, v in values.items()}
@@ -153,6 +160,7 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
     """road.json, road.csv and road.png into `out`; the line saying so."""
     from regensus.output import plots
     from regensus.output.files import save_figure, write_csv, write_json
+    from regensus.studies.merits import merit_groups
 
     write_json(out / "road.json", data)
     names = list(study.results)
@@ -160,14 +168,11 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
     columns = {"model": names, "vehicle_scale": [x.vehicle_scale for x in r],
                "expected_total_power_w": [x.expected_total_power_w for x in r]}
     mc = study.realizations > 0
-    columns.update(merit_columns([x.expected_merit.flat() for x in r]))
     if mc:
         columns.update(mean_total_power_w=[x.mean_total_power_w for x in r],
                        ci_low_w=[x.ci_low_w for x in r], ci_high_w=[x.ci_high_w for x in r])
-    if mc and r[0].simulated_merit is not None:
-        for which, prefix in (("mean", "mean_"), ("low", "ci_low_"), ("high", "ci_high_")):
-            flats = [{k: getattr(v, which) for k, v in x.simulated_merit.flat.items()} for x in r]
-            columns.update(merit_columns(flats, prefix))
+    columns.update(_merit_columns([_Groups(merit_groups(x.expected_merit), x.simulated_merit)
+                                   for x in r]))
     write_csv(out / "road.csv", columns, f"class {study.road_class} at {speed:g} m/s; "
               f"each model's own total")
     fig = plots.plot_model_powers(
@@ -193,10 +198,11 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
 @click.option("--step", "step_s", type=float, default=None,
               help="Simulation step [s] (default 1.25e-3).")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
+@seat_option
 @common_options
 @resume_option
 def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realizations, seed,
-          confidence, step_s, quiet):
+          confidence, step_s, quiet, seat):
     """Drive the models along a driving cycle over N road realizations: cycle-averaged
     harvested power with its confidence interval.
 
@@ -225,24 +231,32 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
         Simulation step [s]; None for 1.25 ms.
     quiet : bool
         No progress bar.
+    seat : str or None
+        ``X,Y``: a seat forward and left of the COG [m] for its weighted acceleration.
     """
     from regensus.studies.cycle import cycle_study
     from regensus.studies.specs import DriveSpec, MonteCarloSpec
 
     road_spec = _road_spec(road_class, tracks, n_min, n_max)
+    seat_m = parse_seat(seat, ctx.parameters)
     drive = DriveSpec(cycle=cycle_name, step_s=step_s)
     monte_carlo = MonteCarloSpec(realizations, seed, confidence)
     bar = ctx.progress_bar(realizations, "road realizations", quiet)
     study = cycle_study(road_spec, drive, monte_carlo, models(model_name), ctx.parameters,
-                        progress=bar.update)
+                        progress=bar.update, seat_m=seat_m)
     bar.close()
     data, lines = _cycle_report(study, tracks, seed)
+    if seat_m is not None:
+        data["seat_m"] = list(seat_m)
+    data["max_stroke_m"] = ctx.parameters.vehicle.max_stroke_m
     data["warnings"] = ctx.warn(study.warnings)
     ctx.finish(data, lines, lambda out: _write_cycle_files(out, study, data, seed))
 
 
 def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
     """The cycle command's JSON object and text lines."""
+    from regensus.studies.merits import flat_figures
+
     (name,) = study.cycle_names
     letter = study.road_classes[0]
     cyc = study.cycles[name]
@@ -258,12 +272,19 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
         case = study.cases[(letter, name, model)]
         entry = case.to_dict()
         entry.pop("road_class"), entry.pop("cycle")
+        simulated = None if case.simulated_merit is None else case.simulated_merit.groups
+        entry.update(merit_json(case.expected_merit, simulated))
         data[model] = entry
         lines.append(
             f"  {model:8s} {case.mean_total_power_w:.6g} W, {100 * case.confidence:g} % CI "
             f"[{case.ci_low_w:.6g}, {case.ci_high_w:.6g}]; moving time {case.mean_moving_power_w:.6g} W; "
             f"quasi-stationary expected {case.expected_total_power_w:.6g} W "
             f"(x{case.vehicle_scale} per vehicle)")
+        lines.append("           " + merit_line(flat_figures(case.expected_merit),
+                                                case.expected_merit["comfort"], "quasi-stationary"))
+        if simulated is not None:
+            lines.append("           " + merit_line(_means(case.simulated_merit.flat),
+                                                    _means(simulated["comfort"]), "Monte Carlo"))
     return data, lines
 
 
@@ -284,6 +305,12 @@ def _write_cycle_files(out, study, data: dict, seed: int) -> str:
     write_csv(out / "cycle_realizations.csv", columns,
               f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
               f"per realization (model's own total)")
+    cases = [study.cases[(letter, name, m)] for m in study.model_names]
+    columns = {"model": list(study.model_names), "vehicle_scale": [c.vehicle_scale for c in cases]}
+    columns.update(_merit_columns(cases))
+    write_csv(out / "cycle_merit.csv", columns,
+              f"{name}, class {letter}: figures of merit per model, quasi-stationary expected "
+              f"values and Monte Carlo means with intervals (model's own totals)")
     cyc = study.cycles[name]
     # The samples driven (linear in between), readable back: --cycle cycle_trace.csv drives
     # the same trace and gives the same numbers.
@@ -295,4 +322,18 @@ def _write_cycle_files(out, study, data: dict, seed: int) -> str:
                                   title=f"{name}, class {letter}")
     save_figure(fig, out / "cycle.png")
     plots.close(fig)
-    return f"wrote cycle.json, cycle_realizations.csv, cycle_trace.csv and cycle.png to {out}"
+    return (f"wrote cycle.json, cycle_realizations.csv, cycle_merit.csv, cycle_trace.csv and "
+            f"cycle.png to {out}")
+
+
+def _merit_columns(results) -> dict:
+    """The flat figures of merit columns of cycle_merit.csv: expected, then simulated."""
+    from regensus.studies.merits import flat_figures
+
+    columns = merit_columns([flat_figures(r.expected_merit) for r in results])
+    if all(r.simulated_merit is not None for r in results):
+        for which, prefix in (("mean", "mean_"), ("low", "ci_low_"), ("high", "ci_high_")):
+            flats = [{k: getattr(v, which) for k, v in r.simulated_merit.flat.items()}
+                     for r in results]
+            columns.update(merit_columns(flats, prefix))
+    return columns

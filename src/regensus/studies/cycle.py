@@ -16,7 +16,12 @@ What is computed once and reused (the model is linear):
 
 The expected value needs no simulation: the quasi-stationary estimate is the time average
 over the cycle of the constant-speed expected power (:mod:`regensus.solvers.stochastic`) at
-the instantaneous speed.
+the instantaneous speed. The figures of merit follow the same rule
+(:func:`quasi_stationary_merit`): the time average of the constant-speed expected mean
+squares, powers and probabilities at the instantaneous speed (an RMS value the square root of
+the averaged mean square), stops included. The simulated figures of merit of the first road's
+class are Monte Carlo means with intervals (:mod:`regensus.studies.merits`); the fractions of
+time (lift-off, stroke exceedance) do not scale with the class, so another class has none.
 """
 
 from __future__ import annotations
@@ -32,14 +37,19 @@ from regensus.excitation.cycles import DrivingCycle
 from regensus.excitation.iso8608 import class_power_factor
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
+from regensus.model.outputs import check_body_point
+from regensus.solvers.merit import expected_merit_grid
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.drive import DEFAULT_CYCLE_STEP_S, DriveSetup, build_models
 from regensus.studies.montecarlo import (ConfidenceInterval, confidence_interval,
                                           separation_warnings)
+from regensus.studies.merits import (MeritEstimate, average_groups, merit_estimate,
+                                     merit_groups, merit_vector, simulated_merit_request)
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 __all__ = ["DEFAULT_CYCLE_STEP_S", "PAPER_CLASSES", "PAPER_CYCLES", "PAPER_DRIVES", "PAPER_ROADS",
-           "CycleCase", "CycleStudy", "cycle_study", "quasi_stationary_power_w"]
+           "CycleCase", "CycleStudy", "cycle_study", "quasi_stationary_merit",
+           "quasi_stationary_power_w"]
 
 #: The paper's cycles and road classes (Fig. 17).
 PAPER_CYCLES = ("NEDC", "HWFET", "FTP-75")
@@ -84,6 +94,13 @@ class CycleCase:
     expected_per_rsa_power_w : dict of str to float, optional
         ``expected_total_power_w`` per shock absorber (they sum to the total) [W]; default
         empty.
+    expected_merit : dict, optional
+        Quasi-stationary figures of merit, stops included, in the groups of
+        :func:`~regensus.studies.merits.merit_groups` (:func:`quasi_stationary_merit`);
+        default None.
+    simulated_merit : MeritEstimate, optional
+        The simulated figures of merit over the whole cycle, Monte Carlo means with
+        intervals (the first road's class only); default None.
     """
 
     road_class: str
@@ -103,6 +120,8 @@ class CycleCase:
     expected_moving_power_w: float
     mean_per_rsa_power_w: dict = field(default_factory=dict)
     expected_per_rsa_power_w: dict = field(default_factory=dict)
+    expected_merit: dict | None = None
+    simulated_merit: MeritEstimate | None = None
 
     def to_dict(self) -> dict:
         """The case as a dict of the CLI's and the figures' JSON keys.
@@ -233,6 +252,51 @@ def quasi_stationary_power_w(cycle: DrivingCycle, speeds_m_per_s, powers_w,
     return energy / cycle.duration_s, energy / cycle.moving_time_s
 
 
+def _time_weights(cycle: DrivingCycle, speeds_m_per_s, sample_s: float = 0.1) -> np.ndarray:
+    """Weights on the speed grid whose sum with P(grid) is the time average of P(v(t)) over
+    the cycle, P interpolated linearly (the rule of :func:`quasi_stationary_power_w`)."""
+    n = int(np.ceil(cycle.duration_s / sample_s)) + 1
+    t = np.linspace(0.0, cycle.duration_s, n)
+    dt = np.diff(t)
+    tau = np.zeros(n)
+    tau[:-1] += dt / 2
+    tau[1:] += dt / 2  # the trapezoidal rule's weights
+    grid = np.asarray(speeds_m_per_s, dtype=float)
+    v = np.clip(cycle.speed_at(cycle.time_s[0] + t), grid[0], grid[-1])
+    i = np.clip(np.searchsorted(grid, v, side="right") - 1, 0, grid.size - 2)
+    f = (v - grid[i]) / (grid[i + 1] - grid[i])
+    weights = np.zeros(grid.size)
+    np.add.at(weights, i, tau * (1 - f))
+    np.add.at(weights, i + 1, tau * f)
+    return weights / cycle.duration_s
+
+
+def quasi_stationary_merit(cycle: DrivingCycle, speeds_m_per_s, merits) -> dict:
+    """Time average over the cycle of the constant-speed figures of merit at the
+    instantaneous speed, stops included.
+
+    Mean squares, powers and probabilities are interpolated linearly between the grid's
+    speeds and averaged over time (a trapezoidal integral on a 0.1 s step, as
+    :func:`quasi_stationary_power_w`); an RMS value is the square root of the averaged mean
+    square.
+
+    Parameters
+    ----------
+    cycle : DrivingCycle
+        The cycle.
+    speeds_m_per_s : array_like
+        Increasing speeds of the grid [m/s], from 0 to at least the cycle's top speed.
+    merits : sequence of FiguresOfMerit
+        The expected figures at those speeds (:func:`~regensus.solvers.merit.expected_merit_grid`).
+
+    Returns
+    -------
+    dict
+        The groups of :func:`~regensus.studies.merits.merit_groups`.
+    """
+    return average_groups([merit_groups(m) for m in merits], _time_weights(cycle, speeds_m_per_s))
+
+
 def _specs(items, kind: type, name: str) -> tuple:
     """One spec or a sequence of them, as a non-empty tuple of `kind`."""
     specs = (items,) if isinstance(items, kind) else tuple(items)
@@ -268,7 +332,7 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
                 drives: DriveSpec | Sequence[DriveSpec] = PAPER_DRIVES,
                 monte_carlo: MonteCarloSpec = MonteCarloSpec(),
                 models: str | Sequence[str] = MODEL_NAMES, parameters: ParameterSet | None = None,
-                progress: Callable[[int, int], None] | None = None) -> CycleStudy:
+                progress: Callable[[int, int], None] | None = None, seat_m=None) -> CycleStudy:
     """Drive every model over every cycle on road realizations of each class.
 
     Parameters
@@ -289,6 +353,9 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
         Vehicle and harvester; default the paper's.
     progress : callable, optional
         ``progress(done, total)`` before the first realization and after each.
+    seat_m : sequence of two float, optional
+        A seat ``(x, y)`` on the body, metres forward and left of the COG, for its
+        Wk-weighted acceleration in the comfort figures; default none.
 
     Returns
     -------
@@ -301,16 +368,22 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     _check_roads_and_drives(roads, drives)
     params = parameters if parameters is not None else ParameterSet()
     model_objs = build_models(models, params)
+    seat_m = None if seat_m is None else check_body_point(model_objs[0], seat_m)
     setup = DriveSetup(roads[0], drives, model_objs, params)
-    rows = setup.monte_carlo(_cycle_energies_j, monte_carlo, progress)
+    request, merit_warning = simulated_merit_request(setup.drives[0].step_s, 0.0, seat_m,
+                                                     params.vehicle.max_stroke_m)
+    measure = _cycle_energies_j if request is None else _measured
+    rows = setup.monte_carlo(measure, monte_carlo, progress, merit=request)
     cases = {}
     for j, model in enumerate(model_objs):
-        cases.update(_model_cases(setup, j, roads, rows[:, :, j, :], monte_carlo.confidence))
+        cases.update(_model_cases(setup, j, roads, rows[:, :, j, :], monte_carlo.confidence,
+                                  _Merit(request is not None, seat_m, params.vehicle.max_stroke_m)))
     cycles = {drive.name: drive.cycle for drive in setup.drives}
     names = tuple(m.name for m in model_objs)
     return CycleStudy(cases=cases, model_names=names, step_s=float(setup.drives[0].step_s),
                       cycles=cycles, roads=roads, drives=drives, monte_carlo=monte_carlo,
-                      warnings=_separation_warnings(cases, roads, tuple(cycles), names))
+                      warnings=_separation_warnings(cases, roads, tuple(cycles), names)
+                      + ((merit_warning,) if merit_warning else ()))
 
 
 def _separation_warnings(cases: dict, roads: tuple, cycle_names: tuple,
@@ -348,10 +421,32 @@ def _cycle_energies_j(run) -> tuple[float, ...]:
             *[0.0] * (_MAX_CORNERS - len(per_rsa)))
 
 
+#: The measured row's slots before the figures of merit (:func:`_cycle_energies_j`).
+_ENERGY_SLOTS = 2 + _MAX_CORNERS
+
+
+def _measured(run) -> tuple[float, ...]:
+    """:func:`_cycle_energies_j`, then the run's figures of merit over the whole cycle
+    (:func:`~regensus.studies.merits.merit_vector`)."""
+    return (*_cycle_energies_j(run), *merit_vector(run.merit))
+
+
+@dataclass(frozen=True)
+class _Merit:
+    """How the figures of merit of the cases are taken."""
+
+    simulated: bool
+    seat_m: tuple | None
+    max_stroke_m: float
+
+
 def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray,
-                 confidence: float) -> dict:
-    """The cases of model `j` from its energies, shape (realizations, cycles, 2 + 4): the
-    whole run's and the stops' harvested energy, then each RSA's (:func:`_cycle_energies_j`)."""
+                 confidence: float, merit: _Merit) -> dict:
+    """The cases of model `j` from its measured rows, shape (realizations, cycles, 2 + 4
+    [+ merit]): the whole run's and the stops' harvested energy, then each RSA's
+    (:func:`_cycle_energies_j`), then the figures of merit (:func:`_measured`).
+
+    Long because it assembles every field of a case from the powers and the figures."""
     model = setup.models[j]
     corners = model.corner_names
     reference = roads[0].road_class
@@ -360,6 +455,9 @@ def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray
     # The grid and its 2001 points are those of expected_total_power_vs_speed (same totals).
     expected = [expected_power(model, setup.spectrum, float(v), roads[0].tracks, points=2001)
                 for v in speeds]
+    grid = expected_merit_grid(model, setup.spectrum, speeds, [r.road_class for r in roads],
+                               roads[0].tracks, seat_m=merit.seat_m,
+                               max_stroke_m=merit.max_stroke_m, points=2001)
     expected_ref = np.array([e.total_w for e in expected])
     cases = {}
     for i, drive in enumerate(setup.drives):
@@ -388,5 +486,9 @@ def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray
                 expected_moving_power_w=factor * expected_moving,
                 mean_per_rsa_power_w=per_rsa,
                 expected_per_rsa_power_w={c: factor * p for c, p in expected_rsa.items()},
+                expected_merit=quasi_stationary_merit(cycle, speeds, grid[letter]),
+                simulated_merit=merit_estimate(grid[letter][-1], energies_j[:, i, _ENERGY_SLOTS:],
+                                               confidence)
+                if merit.simulated and letter == reference else None,
             )
     return cases
