@@ -7,6 +7,8 @@ import click
 
 from regensus import checks
 from regensus.cli.common import MODEL_OPTION, DeferredHelpOption, common_options, models
+from regensus.cli.merit import (merit_columns, merit_json, merit_line, parse_seat, seat_option,
+                                stack_groups)
 
 __all__ = ["sine"]
 
@@ -42,8 +44,9 @@ def _speeds(text: str) -> list[float]:
 @click.option("--method", type=click.Choice(("time", "frequency")), default="time",
               show_default=True, help="Exact time simulation, or the steady-state "
               "frequency response.")
+@seat_option
 @common_options
-def sine(ctx, model_name, speeds, amplitude, wavelength, method):
+def sine(ctx, model_name, speeds, amplitude, wavelength, method, seat):
     """Total averaged harvested power against speed on a sine road (Figs 9, 10).
 
     \f
@@ -61,12 +64,16 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method):
         Sine road wavelength [m]; default 1.
     method : {"time", "frequency"}
         Exact time simulation or the steady-state frequency response; default ``"time"``.
+    seat : str or None
+        ``X,Y``: a seat forward and left of the COG [m] for its weighted acceleration.
     """
+    from regensus.studies.merits import merit_groups
     from regensus.studies.sine import sine_speed_study
 
     names = models(model_name)
+    seat_m = parse_seat(seat, ctx.parameters)
     study = sine_speed_study(names, _speeds(speeds), amplitude, wavelength, method,
-                             ctx.parameters)
+                             ctx.parameters, seat_m=seat_m)
     data = {"speeds_m_per_s": study.speeds_m_per_s, "method": method,
             "amplitude_m": amplitude, "wavelength_m": wavelength}
     for name, r in study.results.items():
@@ -76,7 +83,12 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method):
             entry["transient_s"] = study.transient_s[name]
             entry["averaging_s"] = study.averaging_s
             entry["energy_relative_imbalance"] = r.energy_relative_imbalance
+        if _has_merit(r):
+            entry.update(merit_json(stack_groups([merit_groups(m) for m in r.merit])))
         data[name] = entry
+    if seat_m is not None:
+        data["seat_m"] = list(seat_m)
+    data["max_stroke_m"] = study.max_stroke_m
     header = "speed [m/s]" + "".join(f"  {n + ' [W]':>14s}" for n in study.results) + \
         "".join(f"  {f'{r.vehicle_scale} x {n} [W]':>16s}" for n, r in study.results.items())
     lines = [f"sine road A = {amplitude:g} m, wavelength {wavelength:g} m, {method} method; "
@@ -85,7 +97,28 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method):
         row = f"{v:11.3g}" + "".join(f"  {r.total_power_w[k]:14.6g}" for r in study.results.values())
         row += "".join(f"  {r.vehicle_scale * r.total_power_w[k]:16.6g}" for r in study.results.values())
         lines.append(row)
+    lines += _merit_lines(study)
     ctx.finish(data, lines, lambda out: _write_sine_files(out, study, amplitude, wavelength, method))
+
+
+def _has_merit(result) -> bool:
+    """Whether every speed of a model has its figures of merit."""
+    return bool(result.merit) and all(m is not None for m in result.merit)
+
+
+def _merit_lines(study) -> list[str]:
+    """One line of figures of merit per model and speed."""
+    from regensus.studies.merits import flat_figures, merit_groups
+
+    lines = []
+    for name, r in study.results.items():
+        if not _has_merit(r):
+            continue
+        for v, m in zip(study.speeds_m_per_s, r.merit):
+            groups = merit_groups(m)
+            lines.append(f"  {name:8s} {v:6.3g} m/s  "
+                         + merit_line(flat_figures(groups), groups["comfort"]))
+    return lines
 
 
 def _write_sine_files(out, study, amplitude: float, wavelength: float, method: str) -> str:
@@ -97,6 +130,9 @@ def _write_sine_files(out, study, amplitude: float, wavelength: float, method: s
     for name, r in study.results.items():
         columns[f"{name}_total_power_w"] = r.total_power_w
         columns[f"{name}_vehicle_scaled_power_w"] = r.vehicle_scale * r.total_power_w
+    for name, r in study.results.items():
+        if _has_merit(r):
+            columns.update(merit_columns([m.flat() for m in r.merit], f"{name}_"))
     write_csv(out / "sine_speed.csv", columns,
               f"sine road A={amplitude:g} m, wavelength={wavelength:g} m, method={method}")
     fig = plots.plot_fig10(study)

@@ -16,6 +16,11 @@ Two methods give the same quantity:
 
 Each model's own total is reported; ``vehicle_scale`` (4 quarter, 2 half, 1 full) is the
 factor Fig. 10 applies to compare with the full vehicle.
+
+Beside the power, every model's figures of merit at each speed: exact from the harmonic
+response with the frequency method (:func:`regensus.solvers.merit.sine_road_merit`), from the
+simulated time series over the same whole periods with the time method (the run's
+``merit``; :mod:`regensus.solvers.simulated_merit`).
 """
 
 from __future__ import annotations
@@ -33,9 +38,12 @@ from regensus.parameters import ParameterSet
 from regensus.excitation.sine_road import SineRoad
 from regensus.excitation.speed import check_speed
 from regensus.limits import MAX_SPEEDS, check_sample_count
+from regensus.model.outputs import check_body_point
+from regensus.solvers.merit import DEFAULT_MAX_STROKE_M, harmonic_merit, sine_road_merit
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 from regensus.studies.drive import check_transient_tolerance, transient_time_s
+from regensus.studies.merits import simulated_merit_request
 from regensus.studies.workload import WorkEstimate, check_sine_work, sine_work
 
 __all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "sine_time_work",
@@ -61,6 +69,10 @@ class SineModelResult:
         How many of this model make a vehicle (4 quarter, 2 half, 1 full).
     energy_relative_imbalance : ndarray or None
         Time method only: the energy account's relative imbalance per speed.
+    merit : tuple of FiguresOfMerit, optional
+        The figures of merit at each speed: exact (frequency method) or from the simulated
+        run (time method; None where the run cannot give them, e.g. a step above 1.25 ms);
+        default empty.
     """
 
     model_name: str
@@ -68,6 +80,7 @@ class SineModelResult:
     per_rsa_power_w: dict
     vehicle_scale: int
     energy_relative_imbalance: np.ndarray | None
+    merit: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -88,6 +101,10 @@ class SineStudy:
         Per model, the start transient skipped before averaging [s].
     averaging_s : ndarray or None
         Time method: the averaging time at each speed [s].
+    seat_m : tuple of float or None, optional
+        The seat of the comfort figures [m]; default None.
+    max_stroke_m : float, optional
+        The allowed stroke of the working-space figures [m]; default 0.1.
     """
 
     speeds_m_per_s: np.ndarray
@@ -97,6 +114,8 @@ class SineStudy:
     results: dict
     transient_s: dict
     averaging_s: np.ndarray | None
+    seat_m: tuple | None = None
+    max_stroke_m: float = DEFAULT_MAX_STROKE_M
 
     def __getitem__(self, name: str) -> SineModelResult:
         return self.results[name]
@@ -125,7 +144,8 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
                      wavelength_m: float = 1.0, method: str = "time",
                      parameters: ParameterSet | None = None, samples_per_period: int = 200,
                      averaging_periods: int = 20, transient_tolerance: float = 1e-6,
-                     progress: Callable[[int, int], None] | None = None) -> SineStudy:
+                     progress: Callable[[int, int], None] | None = None,
+                     seat_m=None) -> SineStudy:
     """Total averaged harvested power against speed on a sine road (Fig. 10).
 
     Parameters
@@ -153,6 +173,10 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     progress : callable, optional
         ``progress(done, total)`` over the (model, speed) cases: once with 0 before the
         first, then after each.
+    seat_m : sequence of two float, optional
+        A seat ``(x, y)`` on the body, metres forward and left of the COG, for its
+        Wk-weighted acceleration in the comfort figures; default none. The allowed stroke
+        is ``parameters.vehicle.max_stroke_m``.
 
     Returns
     -------
@@ -166,6 +190,9 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     params = parameters if parameters is not None else ParameterSet()
     road = SineRoad(amplitude_m, wavelength_m)
     built = {name: build_model(name, params) for name in names}
+    seat = None if seat_m is None or not built else check_body_point(next(iter(built.values())),
+                                                                     seat_m)
+    figures = _Figures(seat, params.vehicle.max_stroke_m)
     transients = {name: transient_time_s(m, transient_tolerance) for name, m in built.items()}
     if method == "time":  # sized and refused beyond the limits before anything is simulated
         sine_time_work(list(built.values()), road, speeds_m_per_s, list(transients.values()),
@@ -186,44 +213,64 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     for name in names:
         model = built[name]
         if method == "frequency":
-            per_rsa, imbalance = _frequency_method(model, road, v, case_done), None
+            (per_rsa, merit), imbalance = _frequency_method(model, road, v, case_done,
+                                                            figures), None
         else:
-            per_rsa, imbalance, averaging = _time_method(
+            per_rsa, imbalance, averaging, merit = _time_method(
                 model, road, v, transients[name], samples_per_period, averaging_periods,
-                case_done)
+                case_done, figures)
         results[name] = SineModelResult(
             model_name=name,
             total_power_w=per_rsa.sum(axis=1),
             per_rsa_power_w={c: per_rsa[:, i] for i, c in enumerate(model.corner_names)},
             vehicle_scale=VEHICLE_SCALE[name],
             energy_relative_imbalance=imbalance,
+            merit=tuple(merit),
         )
     if method == "time" and averaging is None:
         averaging = np.zeros(v.size)
     return SineStudy(speeds_m_per_s=v, amplitude_m=float(amplitude_m),
                      wavelength_m=float(wavelength_m), method=method, results=results,
-                     transient_s=transients, averaging_s=averaging)
+                     transient_s=transients, averaging_s=averaging, seat_m=seat,
+                     max_stroke_m=figures.max_stroke_m)
+
+
+@dataclass(frozen=True)
+class _Figures:
+    """The seat and allowed stroke the figures of merit are taken with."""
+
+    seat_m: tuple | None
+    max_stroke_m: float
 
 
 def _frequency_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray,
-                      case_done: Callable[[], None]) -> np.ndarray:
-    """Mean harvested power per shock absorber at each speed, steady state [W]."""
+                      case_done: Callable[[], None], figures: _Figures) -> tuple:
+    """Mean harvested power per shock absorber at each speed, steady state [W], and the
+    exact figures of merit at each speed (all zero standing still)."""
     per_rsa = np.zeros((speeds.size, model.n_corners))
+    merit = []
     for k, speed in enumerate(speeds):
         if speed / road.wavelength_m > 0:
             h = harmonic_wheel_inputs(model, road, speed)
             per_rsa[k] = harmonic_response(model, [h.frequency_hz],
                                            h.amplitudes_m).mean_harvested_power_w[0]
+            merit.append(sine_road_merit(model, road, speed, figures.seat_m,
+                                         figures.max_stroke_m))
+        else:  # no motion: every figure 0 (a zero harmonic at any frequency)
+            merit.append(harmonic_merit(model, 1.0, np.zeros(model.n_corners), figures.seat_m,
+                                        figures.max_stroke_m))
         case_done()
-    return per_rsa
+    return per_rsa, merit
 
 
 def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, settle_s: float,
                  samples_per_period: int, averaging_periods: int,
-                 case_done: Callable[[], None]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                 case_done: Callable[[], None], figures: _Figures) -> tuple:
     """Per speed: mean harvested power per shock absorber [W] simulated from rest and
     averaged over whole road periods after `settle_s`, the energy account's relative
-    imbalance, and the averaging time [s]."""
+    imbalance, the averaging time [s], and the run's figures of merit (None where the run
+    cannot give them)."""
+    merit = []
     per_rsa = np.zeros((speeds.size, model.n_corners))
     imbalance = np.zeros(speeds.size)
     averaging = np.zeros(speeds.size)
@@ -236,12 +283,16 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
         if step not in simulators:
             simulators[step] = TimeDomainSimulator(model, step)
         inputs = wheel_inputs(model, road, speed, time_s)
-        run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False)
+        request, _ = simulated_merit_request(step, n_settle * step, figures.seat_m,
+                                             figures.max_stroke_m)
+        run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False,
+                                   merit=request)
         per_rsa[k] = [run.mean_per_rsa_power_w[c] for c in model.corner_names]
         imbalance[k] = run.energy.relative_imbalance
         averaging[k] = n_window * step
+        merit.append(run.merit)
         case_done()
-    return per_rsa, imbalance, averaging
+    return per_rsa, imbalance, averaging, merit
 
 
 def sine_time_work(models: Sequence[SuspensionModel], road: SineRoad, speeds_m_per_s,
