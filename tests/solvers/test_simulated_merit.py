@@ -170,7 +170,7 @@ def test_vdv_and_crest_factor_of_known_signals_through_the_accumulator():
     values[:40] = 1e3  # before the window: must not count
     stats = SignalStatistics(3, h, 40, 40 + n * periods)
     for start in range(0, k.size, 77):
-        stats.feed(start, values[start:start + 77])
+        stats.feed(start, values[start:start + 77].T)
     T = n * periods * h
     np.testing.assert_allclose(stats.vdv[:2], [(3 / 8 * a ** 4 * T) ** 0.25, (a ** 4 * T) ** 0.25],
                                rtol=1e-12)

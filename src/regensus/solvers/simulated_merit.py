@@ -114,7 +114,7 @@ class SignalStatistics:
         if not 0 <= self.start < self.stop:
             raise checks.invalid("window", (start, stop), "must hold at least one sample")
         self.sos = sos
-        self.zi = None if sos is None else np.zeros((sos.shape[0], 2, n_channels))
+        self.zi = None if sos is None else np.zeros((sos.shape[0], n_channels, 2))
         self.square = np.zeros(n_channels)
         self.fourth = np.zeros(n_channels)
         self.peak = np.zeros(n_channels)
@@ -127,24 +127,24 @@ class SignalStatistics:
         ----------
         first : int
             Index of the chunk's first sample in the run.
-        values : ndarray, shape (L, n_channels)
-            The samples.
+        values : ndarray, shape (n_channels, L)
+            The samples, one row per channel.
 
         Returns
         -------
-        ndarray, shape (L, n_channels)
+        ndarray, shape (n_channels, L)
             The (filtered) samples of the chunk.
         """
         if self.sos is not None:
-            values, self.zi = signal.sosfilt(self.sos, values, axis=0, zi=self.zi)
-        lo = min(max(self.start - first, 0), values.shape[0])
-        hi = min(max(self.stop - first, 0), values.shape[0])
+            values, self.zi = signal.sosfilt(self.sos, values, axis=1, zi=self.zi)
+        lo = min(max(self.start - first, 0), values.shape[1])
+        hi = min(max(self.stop - first, 0), values.shape[1])
         if hi > lo:
-            part = values[lo:hi]
+            part = values[:, lo:hi]
             squared = part * part
-            self.square += squared.sum(axis=0)
-            self.fourth += (squared * squared).sum(axis=0)
-            self.peak = np.maximum(self.peak, np.abs(part).max(axis=0))
+            self.square += squared.sum(axis=1)
+            self.fourth += (squared * squared).sum(axis=1)
+            self.peak = np.maximum(self.peak, np.abs(part).max(axis=1))
             self.count += hi - lo
         return values
 
@@ -221,17 +221,17 @@ class MeritAccumulator:
         ----------
         first : int
             Index of the chunk's first sample in the run.
-        values : ndarray, shape (L, n_outputs)
-            The outputs, columns in :attr:`names` order.
+        values : ndarray, shape (n_outputs, L)
+            The outputs, one row each in :attr:`names` order.
         """
-        self.weighting.feed(first, values[:, self.weighted])
-        lo = min(max(self.start - first, 0), values.shape[0])
-        hi = min(max(self.stop - first, 0), values.shape[0])
+        self.weighting.feed(first, values[self.weighted])
+        lo = min(max(self.start - first, 0), values.shape[1])
+        hi = min(max(self.stop - first, 0), values.shape[1])
         if hi > lo:
-            part = values[lo:hi]
-            self.lift_off += np.count_nonzero(part[:, self.force] < -self.levels, axis=0)
-            self.exceeded += np.count_nonzero(np.abs(part[:, self.stroke])
-                                              > self.request.max_stroke_m, axis=0)
+            part = values[:, lo:hi]
+            self.lift_off += np.count_nonzero(part[self.force] < -self.levels[:, None], axis=1)
+            self.exceeded += np.count_nonzero(np.abs(part[self.stroke])
+                                              > self.request.max_stroke_m, axis=1)
 
     def figures(self, mean_squares, powers: dict, stored_change_w: float) -> FiguresOfMerit:
         """The figures of merit once the run is over.

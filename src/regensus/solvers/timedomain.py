@@ -350,17 +350,17 @@ class TimeDomainSimulator:
         kwargs = {} if chunk_size is None else {"chunk_size": chunk_size}
         if callable(u):
             kwargs["n_samples"] = n_samples
-        forms = plan.forms
+        rows = None
         if accumulator is not None:
-            forms, kwargs["observer"] = self._merit_forms(plan, accumulator)
-        result = plan.simulator.simulate(plan.inputs, plan.x0, quadratic_forms=forms,
+            rows, kwargs["observer"] = _merit_rows(plan, accumulator)
+        result = plan.simulator.simulate(plan.inputs, plan.x0, quadratic_forms=plan.forms,
                                          integrate_from_index=start_index,
                                          windows=[(0, None)] + windows,
                                          keep_outputs=keep_series, **kwargs)
         out = self._result(result, n_samples, t0, keep_series, plan.lift)
         if accumulator is None:
             return out
-        return dataclasses.replace(out, merit=_merit(accumulator, result.interval))
+        return dataclasses.replace(out, merit=_merit(accumulator, rows, result.interval))
 
     def _merit_accumulator(self, merit, start_index: int, n_samples: int) -> MeritAccumulator | None:
         """The accumulator of the run's figures of merit, or None when none are asked for."""
@@ -377,19 +377,6 @@ class TimeDomainSimulator:
                                  f"Wk weighting filter's start-up must decay before averaging)")
         return MeritAccumulator(self.model, request, self.step_s, start_index, n_samples - 1)
 
-    def _merit_forms(self, plan: _Plan, accumulator: MeritAccumulator) -> tuple[dict, OutputObserver]:
-        """The plan's forms plus each merit output's square, and the observer of the outputs.
-
-        On a reduced system the output rows are mapped onto its extended vector like the
-        energy forms (``w = extend @ w_r``), so the outputs are those of the full state.
-        """
-        rows = accumulator.rows if plan.extend is None else accumulator.rows @ plan.extend
-        forms = dict(plan.forms)
-        for name, row in zip(accumulator.names, rows):
-            forms[f"merit:{name}"] = np.outer(row, row)
-        n = plan.simulator.discrete.n_states
-        m = plan.simulator.discrete.n_inputs
-        return forms, OutputObserver(rows[:, :n], rows[:, n:n + m], accumulator.observe)
 
     def _averaging_index(self, averaging_start_s, n_samples: int) -> int:
         """The sample the mean powers start from."""
@@ -538,12 +525,29 @@ def _energy_account(whole: IntervalIntegrals, corner_names: Sequence[str]) -> En
     )
 
 
-def _merit(accumulator: MeritAccumulator, interval: IntervalIntegrals) -> FiguresOfMerit:
-    """The figures of merit over the averaging interval, from its exact means and the stream."""
-    means = interval.means
+def _merit_rows(plan: _Plan, accumulator: MeritAccumulator) -> tuple[np.ndarray, OutputObserver]:
+    """The merit outputs' rows on the simulated system's ``[x; u; d]``, and their observer.
+
+    On a reduced system the rows are mapped onto its extended vector like the energy forms
+    (``w = extend @ w_r``), so the outputs are those of the full state.
+    """
+    rows = accumulator.rows if plan.extend is None else accumulator.rows @ plan.extend
+    n = plan.simulator.discrete.n_states
+    m = plan.simulator.discrete.n_inputs
+    return rows, OutputObserver(rows[:, :n], rows[:, n:n + m], accumulator.observe)
+
+
+def _merit(accumulator: MeritAccumulator, rows: np.ndarray,
+           interval: IntervalIntegrals) -> FiguresOfMerit:
+    """The figures of merit over the averaging interval, from its exact integrals and the stream.
+
+    Each output's mean square is the exact integral of its square over the interval, from
+    the interval's moment sums alone (not passed as forms, so the run's other windows do not
+    evaluate them).
+    """
+    mean_squares = [interval.integral(np.outer(row, row)) / interval.duration_s for row in rows]
     stored = interval.stop_values["stored_energy"] - interval.start_values["stored_energy"]
-    return accumulator.figures([means[f"merit:{n}"] for n in accumulator.names], means,
-                               stored / interval.duration_s)
+    return accumulator.figures(mean_squares, interval.means, stored / interval.duration_s)
 
 
 def simulate(model: SuspensionModel, inputs: WheelInputs, x0=None, averaging_start_s: float = 0.0,

@@ -41,9 +41,9 @@ class OutputObserver(NamedTuple):
 
     For statistics of outputs that must stream (memory not growing with the run), e.g.
     filters carried across chunks or counts: ``callback(first, z)`` is called once per chunk
-    in order, with ``z`` of shape (L, q) the outputs at samples ``first .. first + L - 1``
-    (the first call holds sample 0 alone). ``z`` is a reused buffer: copy what must outlive
-    the call.
+    in order, with ``z`` of shape (q, L) the outputs at samples ``first .. first + L - 1``,
+    one row per output (contiguous, for fast reductions along time; the first call holds
+    sample 0 alone). Copy what must outlive the call.
 
     Attributes
     ----------
@@ -356,7 +356,8 @@ class _Run:
         """Stream the observer's outputs, its rows taken onto the propagated coordinates."""
         C = real_matrix("observer.C", observer.C, (None, self.n))
         D = real_matrix("observer.D", observer.D, (C.shape[0], self.m))
-        self.observer = ((C @ self.prop.T).T.copy(), D.T.copy(), observer.callback)
+        # one product per chunk: z = [C T, D] @ [xi; u]
+        self.observer = (np.hstack([C @ self.prop.T, D]), observer.callback)
 
     def _allocate(self, capacity: int) -> None:
         """Buffers reused by every chunk of up to `capacity` steps."""
@@ -387,8 +388,9 @@ class _Run:
         self.prop.advance(self.xi, pairs, xi_new, self.ws)
         self._store(stacked, chunk)
         if self.observer is not None:
-            CT, DT, callback = self.observer
-            callback(self.count, xi_new.T @ CT + chunk @ DT)
+            rows, callback = self.observer
+            stacked[self.n:] = chunk.T
+            callback(self.count, rows @ stacked)
         self._slopes(pairs)
         if self.moments is not None:
             self._accumulate(pairs, xi_new)
@@ -405,8 +407,8 @@ class _Run:
         if self.states is not None:
             self.states.put(0, self.x0[None, :])
         if self.observer is not None:
-            CT, DT, callback = self.observer
-            callback(0, (self.xi @ CT + self.u_first @ DT)[None, :])
+            rows, callback = self.observer
+            callback(0, (rows @ np.concatenate([self.xi, self.u_first]))[:, None])
         self.u_last = self.u_first
         self.count = 1
         return chunk[1:]
