@@ -22,7 +22,9 @@ import pytest
 import regensus.atomic
 import regensus.output.reproduce
 from regensus.cli import main
+from regensus.output.figures import figure_stem
 from regensus.output.reproduce import REPRODUCED_FIGURES
+from regensus.solvers.merit import FLAT_NAMES
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 PNG_IEND = b"\x00\x00\x00\x00IEND\xaeB`\x82"  # the last chunk of every PNG: length 0, type, CRC
@@ -56,14 +58,31 @@ EXPECTED_COLUMNS = {
     14: ["time_s"] + [f"class_{k}_elevation_m" for k in "ACE"],
     15: ["cycle", "time_s", "speed_m_per_s"],
     17: FIG17_COLUMNS,
+    "tradeoff": ["model", "road_class", "speed_m_per_s", *FLAT_NAMES],
+    "energy_flow": ["case", "road_class", "cycle", "speed_m_per_s", "road_input_w",
+                    "tyre_damping_w", "shock_damping_w", "loss_damping_w", "coil_w", "harvested_w",
+                    "harvest_efficiency", "weighted_acceleration_rms_m_per_s2", "comfort_band",
+                    "basis"],
 }
-TEXT_COLUMNS = {10: {"method"}, 11: {"position"}, 15: {"cycle"}, 17: {"road_class", "cycle", "model"}}
+TEXT_COLUMNS = {10: {"method"}, 11: {"position"}, 15: {"cycle"}, 17: {"road_class", "cycle", "model"},
+                "tradeoff": {"model", "road_class"},
+                "energy_flow": {"case", "road_class", "cycle", "comfort_band", "basis"}}
+#: Columns whose cells may be empty: a freedom the model lacks, the cycle of a constant speed.
+EMPTY_ALLOWED = {"tradeoff": {"pitch_acceleration_rms_rad_per_s2",
+                              "roll_acceleration_rms_rad_per_s2"},
+                 "energy_flow": {"cycle"}}
+#: What a figure's caption (and its CSV's first line) starts with.
+CAPTION_START = {"tradeoff": "Trade-off:", "energy_flow": "Energy flow:"}
+
+
+def caption_start(number) -> str:
+    return CAPTION_START.get(number, f"Fig. {number}:")
 
 
 def promised_files() -> set[str]:
     names = {"summary.json", "report.html"}
     for n in REPRODUCED_FIGURES:
-        names |= {f"fig{n:02d}.png", f"fig{n:02d}.svg", f"fig{n:02d}.csv"}
+        names |= {f"{figure_stem(n)}.png", f"{figure_stem(n)}.svg", f"{figure_stem(n)}.csv"}
     return names
 
 
@@ -206,7 +225,7 @@ def test_every_promised_file_exists_complete_and_nothing_else(run):
 
 @pytest.mark.parametrize("number", REPRODUCED_FIGURES)
 def test_figure_csv_has_the_documented_columns(run, number):
-    path = run.out / f"fig{number:02d}.csv"
+    path = run.out / f"{figure_stem(number)}.csv"
     header, columns = read_figure_csv(path)
     expected = EXPECTED_COLUMNS[number]
     assert len(header) == len(set(header)), f"{path.name}: duplicate columns {header}"
@@ -214,15 +233,18 @@ def test_figure_csv_has_the_documented_columns(run, number):
     assert set(header) == set(expected), (f"{path.name}: missing {sorted(set(expected) - set(header))}, "
                                           f"undocumented {sorted(set(header) - set(expected))}")
     text = TEXT_COLUMNS.get(number, set())
+    may_be_empty = EMPTY_ALLOWED.get(number, set())
     for name in header:
         if name in text:
-            assert all(v.strip() for v in columns[name]), f"{path.name}: empty cell in {name}"
+            assert name in may_be_empty or all(v.strip() for v in columns[name]), \
+                f"{path.name}: empty cell in {name}"
             continue
-        values = [float(v) for v in columns[name]]  # ValueError if not numeric
+        # ValueError if not numeric (an empty cell only where the column allows it)
+        values = [float(v) for v in columns[name] if v or name not in may_be_empty]
         bad = [v for v in values if not math.isfinite(v)]
         assert not bad, f"{path.name}: {len(bad)} non-finite values in {name}"
     first_comment = path.read_text(encoding="utf-8").splitlines()[0]
-    assert first_comment.startswith(f"# Fig. {number}:"), first_comment
+    assert first_comment.startswith(f"# {caption_start(number)}"), first_comment
 
 
 def test_figure_csv_text_columns(run):
@@ -268,9 +290,10 @@ def test_summary_json(summary):
     assert set(summary["figures"]) == {str(n) for n in REPRODUCED_FIGURES}
     for n in REPRODUCED_FIGURES:
         entry = summary["figures"][str(n)]
-        assert (entry["png"], entry["svg"], entry["csv"]) == (f"fig{n:02d}.png", f"fig{n:02d}.svg",
-                                                             f"fig{n:02d}.csv")
-        assert entry["caption"].startswith(f"Fig. {n}:")
+        stem = figure_stem(n)
+        assert (entry["png"], entry["svg"], entry["csv"]) == (f"{stem}.png", f"{stem}.svg",
+                                                             f"{stem}.csv")
+        assert entry["caption"].startswith(caption_start(n))
     assert summary["figures"]["17"]["data"]["realizations"] == 2
     claims = summary["claims"]
     assert len(claims) >= 10
@@ -332,12 +355,12 @@ def test_report_has_every_figure_with_its_image_and_caption(run, report, summary
         fig = figures[f"fig{n}"]
         caption = " ".join(summary["figures"][str(n)]["caption"].split())
         assert fig["caption"] is not None and caption in fig["caption"], n
-        assert f"fig{n:02d}.csv" in fig["caption"]
+        assert f"{figure_stem(n)}.csv" in fig["caption"]
         assert len(fig["images"]) == 1
         src = fig["images"][0]
         prefix = "data:image/png;base64,"
         assert src.startswith(prefix)
-        assert base64.b64decode(src[len(prefix):], validate=True) == (run.out / f"fig{n:02d}.png").read_bytes()
+        assert base64.b64decode(src[len(prefix):], validate=True) == (run.out / f"{figure_stem(n)}.png").read_bytes()
 
 
 def test_report_escapes_text(report, summary):

@@ -139,6 +139,7 @@ def reproduce(ctx, realizations, seed, workers, quiet):
                       monte_carlo=monte_carlo)
     bar.close()
     lines = [f"{c['verdict']:>14s}  {c['claim']}" for c in summary["claims"]]
-    lines.append(f"results in {ctx.out}: report.html, summary.json, figNN.png/.svg/.csv")
+    lines.append(f"results in {ctx.out}: report.html, summary.json, figNN.png/.svg/.csv, "
+                 f"energy_flow.png/.svg/.csv, tradeoff.png/.svg/.csv")
     ctx.emit({"out": str(ctx.out), "figures": summary["figures"], "claims": summary["claims"],
               "run": summary["run"]}, "\n".join(lines))

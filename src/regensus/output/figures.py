@@ -27,7 +27,7 @@ from regensus.studies.specs import MonteCarloSpec
 
 __all__ = ["FIGURES", "FigureOutput", "check_figure_number", "make_figure", "StudyCache",
            "SINE_CURVE_SPEEDS_M_PER_S", "TRADEOFF_SPEEDS_M_PER_S", "TRADEOFF_CLASSES",
-           "figure_stem"]
+           "figure_stem", "ENERGY_FLOW_PARTS", "energy_flow_rows"]
 
 #: Figures this module makes, with what each shows (filled by the registry below): the
 #: paper's by number, the others (``tradeoff``) by name.
@@ -151,6 +151,13 @@ class StudyCache:
                 max_stroke_m=self.parameters.vehicle.max_stroke_m) for name in MODEL_NAMES}
 
         return self.get("merit_grid", build)
+
+    def energy_flow(self):
+        """The baseline's expected energy flow on the paper's roads and cycles
+        (:func:`regensus.studies.energy_flow.baseline_energy_flow`)."""
+        from regensus.studies.energy_flow import baseline_energy_flow
+
+        return self.get("energy_flow", lambda: baseline_energy_flow(self.parameters))
 
     def cycles(self):
         """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
@@ -505,3 +512,63 @@ def _tradeoff(cache: StudyCache) -> _Drawn:
                f"CSV has each model's own values.")
     return _Drawn(merit_plots.plot_tradeoff(grid, VEHICLE_SCALE), _tradeoff_columns(grid),
                   caption, data)
+
+
+#: Columns of energy_flow.csv after ``case``, ``road_class``, ``cycle``, ``speed_m_per_s``,
+#: ``road_input_w``: the parts of the energy flow [W] (the keys of the ``energy_flow_w``
+#: group of :func:`regensus.studies.merits.merit_groups`, with ``_w``).
+ENERGY_FLOW_PARTS = ("tyre_damping_w", "shock_damping_w", "loss_damping_w", "coil_w",
+                     "harvested_w")
+
+
+def energy_flow_rows(cases) -> list[dict]:
+    """One row per case of :func:`~regensus.studies.energy_flow.baseline_energy_flow`:
+    what energy_flow.csv and the report show.
+
+    Parameters
+    ----------
+    cases : sequence of EnergyFlowCase
+        The cases.
+
+    Returns
+    -------
+    list of dict
+        ``case``, ``road_class``, ``cycle`` ("" for a constant speed), ``speed_m_per_s`` (a
+        cycle's mean speed, stops included),
+        ``road_input_w``, the parts of :data:`ENERGY_FLOW_PARTS` [W],
+        ``harvest_efficiency`` (harvested over dissipated power, averaged ones for a cycle), ``weighted_acceleration_rms_m_per_s2``, ``comfort_band``,
+        ``basis``.
+    """
+    rows = []
+    for case in cases:
+        flow, comfort = case.groups["energy_flow_w"], case.groups["comfort"]
+        rows.append({"case": case.label, "road_class": case.road_class,
+                     "cycle": case.cycle_name or "", "speed_m_per_s": case.speed_m_per_s,
+                     "road_input_w": flow["road_input"],
+                     **{part: flow[part.removesuffix("_w")] for part in ENERGY_FLOW_PARTS},
+                     # Harvested over dissipated energy: over a cycle the ratio of the
+                     # averaged powers, not the average of the instantaneous ratios.
+                     "harvest_efficiency": (flow["harvested"] / flow["dissipated"]
+                                            if flow["dissipated"] > 0 else 0.0),
+                     "weighted_acceleration_rms_m_per_s2":
+                         comfort["weighted_acceleration_rms_m_per_s2"],
+                     "comfort_band": comfort["comfort_band"], "basis": case.basis})
+    return rows
+
+
+@_figure("energy_flow", "the baseline's energy flow on classes A to E at 20 m/s and on the "
+                        "paper's cycles and classes, expected values")
+def _energy_flow(cache: StudyCache) -> _Drawn:
+    from regensus.output import merit_plots
+
+    rows = energy_flow_rows(cache.energy_flow())
+    columns = {key: [row[key] for row in rows] for key in rows[0]}
+    caption = ("Energy flow: where the mean power the road puts into the full model (the "
+               "paper's vehicle) goes: the tyre and shock dampers, the loss damping c_L, the "
+               "coil's resistance and the harvesting load; expected values on one track, (a) the "
+               "road input and the harvested power in W, (b) each part's share of the road "
+               "input, stacked. Classes A to E at 20 m/s; the cycles on classes A, C, E as in "
+               "Fig. 17, quasi-stationary (the time average over the cycle, stops included, of "
+               "the expected values at the instantaneous speed).")
+    data = {row["case"]: {k: v for k, v in row.items() if k != "case"} for row in rows}
+    return _Drawn(merit_plots.plot_energy_flow(rows, ENERGY_FLOW_PARTS), columns, caption, data)

@@ -13,7 +13,7 @@ from regensus.model.assembly import MODEL_NAMES
 from regensus.output.plots import CLASS_COLORS, MODEL_LABELS, MODEL_STYLES, RSA_LABELS
 
 __all__ = ["QUANTITY_LABELS", "CLASS_MARKERS", "plot_output_transmissibility",
-           "plot_output_models", "plot_tradeoff"]
+           "plot_output_models", "plot_tradeoff", "plot_energy_flow", "ENERGY_FLOW_LABELS"]
 
 #: Axis label of each quantity of ``regensus freq --quantity`` (not power).
 QUANTITY_LABELS = {
@@ -160,4 +160,65 @@ def plot_tradeoff(grid, vehicle_scale):
                  f"on one track the full model is two half models: their lines coincide",
                  fontsize=10)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
+    return fig
+
+
+#: Legend of each part of the energy flow, and its colour.
+ENERGY_FLOW_LABELS = {"tyre_damping_w": ("tyre damping c_t", "tab:gray"),
+                      "shock_damping_w": ("shock damping c_s", "tab:blue"),
+                      "loss_damping_w": ("loss damping c_L", "tab:purple"),
+                      "coil_w": ("coil resistance R", "tab:orange"),
+                      "harvested_w": ("harvested in the load R_e", "tab:green")}
+
+
+def plot_energy_flow(rows, parts):
+    """Where the road's power goes, one case per column: (a) the road's input and the
+    harvested power [W] on a log scale, (b) stacked bars of the parts' shares of the input.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Per case: ``case`` (the label), ``road_input_w``, ``harvested_w`` and each of
+        `parts` [W].
+    parts : sequence of str
+        The keys stacked in (b), bottom first; they add up to ``road_input_w``.
+    """
+    fig, (top, bottom_ax) = plt.subplots(2, 1, figsize=(11, 8.2), sharex=True,
+                                         gridspec_kw={"height_ratios": (1, 1.3)})
+    x = np.arange(len(rows))
+    road = np.array([r["road_input_w"] for r in rows])
+    harvested = np.array([r["harvested_w"] for r in rows])
+    top.bar(x - 0.18, road, width=0.36, color="0.55", label="road input")
+    top.bar(x + 0.18, harvested, width=0.36, color=ENERGY_FLOW_LABELS["harvested_w"][1],
+            label="harvested")
+    for k in x:
+        top.text(k - 0.18, road[k], f"{road[k]:.3g}", ha="center", va="bottom", fontsize=7)
+        top.text(k + 0.18, harvested[k], f"{harvested[k]:.2g}", ha="center", va="bottom",
+                 fontsize=7)
+    top.set_yscale("log")
+    top.set_ylabel("mean power [W]")
+    top.set_title("(a) the power the road puts in, and the power harvested", fontsize=10)
+    top.legend(loc="upper left", fontsize=8)
+    stacked = np.zeros(len(rows))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for part in parts:
+            label, colour = ENERGY_FLOW_LABELS.get(part, (part, None))
+            share = np.where(road > 0, 100.0 * np.array([r[part] for r in rows]) / road, 0.0)
+            bottom_ax.bar(x, share, bottom=stacked, color=colour, label=label, width=0.7)
+            stacked += share
+    for k in x:
+        if road[k] > 0:
+            bottom_ax.text(k, 101.0, f"{100 * harvested[k] / road[k]:.2g} %", ha="center",
+                           va="bottom", fontsize=7, color=ENERGY_FLOW_LABELS["harvested_w"][1])
+    bottom_ax.set_ylim(0, 132)  # room above the bars for the shares and the legend
+    bottom_ax.set_yticks(np.arange(0, 101, 20))
+    bottom_ax.set_ylabel("share of the road input [%]")
+    bottom_ax.set_title("(b) where it goes (the harvested share written above each bar)",
+                        fontsize=10)
+    bottom_ax.legend(loc="upper center", fontsize=8, ncol=len(parts))
+    bottom_ax.set_xticks(x)
+    bottom_ax.set_xticklabels([r["case"] for r in rows], rotation=35, ha="right", fontsize=8)
+    for ax in (top, bottom_ax):
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
     return fig

@@ -10,7 +10,10 @@ from regensus.output.claims import FAILS, HOLDS, PARTLY, VERDICT_RULE
 from regensus.output import provenance
 from regensus.output.files import atomic_write_text
 
-__all__ = ["PARAMETER_READINGS", "render_report", "write_report"]
+__all__ = ["PARAMETER_READINGS", "NOT_SHOWN_TITLE", "render_report", "write_report"]
+
+#: The heading of the section on what the paper leaves out (comfort, energy flow).
+NOT_SHOWN_TITLE = "What the paper does not show"
 
 #: Where the parameters used differ from the paper's printed values, and why.
 PARAMETER_READINGS = [
@@ -122,10 +125,60 @@ def _claims_section(claims) -> str:
             "<th>why it differs / note</th></tr></thead><tbody>" + "".join(rows) + "</tbody></table>")
 
 
+def _figure_block(fig) -> str:
+    return (f"<figure id='fig{fig.number}'>{_image(fig.png)}<figcaption>{_e(fig.caption)} "
+            f"Data: <code>{_e(fig.csv.name)}</code>.</figcaption></figure>")
+
+
 def _figures_section(figures) -> str:
-    return "<h2>Figures</h2>" + "".join(
-        f"<figure id='fig{fig.number}'>{_image(fig.png)}<figcaption>{_e(fig.caption)} "
-        f"Data: <code>{_e(fig.csv.name)}</code>.</figcaption></figure>" for fig in figures)
+    return "<h2>Figures</h2>" + "".join(_figure_block(fig) for fig in figures)
+
+
+_FLOW_COLUMNS = (("case", "case"), ("basis", "basis"), ("road_input_w", "road input [W]"),
+                 ("tyre_damping_w", "tyre damping c_t [W]"),
+                 ("shock_damping_w", "shock damping c_s [W]"),
+                 ("loss_damping_w", "loss damping c_L [W]"), ("coil_w", "coil resistance R [W]"),
+                 ("harvested_w", "harvested [W]"), ("harvest_efficiency", "harvested / road input"),
+                 ("weighted_acceleration_rms_m_per_s2", "Wk-weighted RMS acceleration a_w [m/s^2]"),
+                 ("comfort_band", "ISO 2631-1 Annex C comfort band"))
+
+
+def _flow_table(rows) -> str:
+    body = [[_fmt(row[key]) for key, _ in _FLOW_COLUMNS] for row in rows]
+    return _table([label for _, label in _FLOW_COLUMNS], body).replace(
+        "<table>", "<table id='energy-flow'>", 1)
+
+
+def _not_shown_section(parameters, figures, rows) -> str:
+    """Comfort and the energy flow of the baseline: the numbers, the bars, the trade-off."""
+    by_name = {fig.number: fig for fig in figures if isinstance(fig.number, str)}
+    steady = next((r for r in rows if r["road_class"] == "C" and not r["cycle"]), rows[0])
+    c_e = parameters.to_dict()["derived"]["electrical_damping_n_s_per_m"]
+    c_s = parameters.vehicle.shock_damping_n_s_per_m
+    parts = [f"<h2 id='not-shown'>{_e(NOT_SHOWN_TITLE)}</h2>",
+             "<p>The paper reports harvested power alone. The same motion makes the ride "
+             "uncomfortable and the tyre load fluctuate, and the harvester takes only part of "
+             "what the suspension dissipates. Here, for the baseline (the full model, the "
+             "whole vehicle, with the parameters above), on one track of the paper's ISO 8608 "
+             "roads: expected values from the road PSD, exact, no simulation. The RSA's "
+             f"electrical damping is {_fmt(c_e)} N s/m beside the shock's {_fmt(c_s)} N s/m; "
+             f"on {_e(steady['case'])} the road puts in {_fmt(steady['road_input_w'])} W and "
+             f"{_fmt(steady['harvested_w'])} W are harvested "
+             f"({_fmt(100 * steady['harvest_efficiency'])} %).</p>"]
+    if "energy_flow" in by_name:
+        parts.append(_figure_block(by_name["energy_flow"]))
+    parts.append("<p>The energy flow of each case, in W (the road input is the sum of the "
+                 "five parts), with the comfort band ISO 2631-1 Annex C gives for the "
+                 "Wk-weighted RMS vertical acceleration at the centre of gravity (two bands "
+                 "where the standard's bands overlap). The cycle rows are the cycle study's "
+                 "quasi-stationary expected values: the time average over the cycle, stops "
+                 "included, of the constant-speed values at the instantaneous speed (an RMS "
+                 "through its mean square); their harvested power is Fig. 17's expected total "
+                 "power of the full model.</p>")
+    parts.append(_flow_table(rows))
+    if "tradeoff" in by_name:
+        parts.append(_figure_block(by_name["tradeoff"]))
+    return "".join(parts)
 
 
 def _parameters_section(parameters) -> str:
@@ -141,7 +194,7 @@ def _parameters_section(parameters) -> str:
     return "".join(parts)
 
 
-def render_report(parameters, figures, claims, run_info) -> str:
+def render_report(parameters, figures, claims, run_info, energy_flow=None) -> str:
     """The report as an HTML string.
 
     Parameters
@@ -149,11 +202,16 @@ def render_report(parameters, figures, claims, run_info) -> str:
     parameters : ParameterSet
         The parameters of the run (shown in full, with derived values).
     figures : list of FigureOutput
-        The figures, embedded as PNG in this order.
+        The figures, embedded as PNG in this order: the paper's (numbered) under "Figures",
+        the named ones (``energy_flow``, ``tradeoff``) in the section
+        :data:`NOT_SHOWN_TITLE`.
     claims : list of Claim
         The tested claims (one table row each, with its parts).
     run_info : dict
         Command, seed, realizations, versions, run time; ``command`` is required.
+    energy_flow : list of dict, optional
+        The rows of :func:`regensus.output.figures.energy_flow_rows`; with them the
+        section :data:`NOT_SHOWN_TITLE` is written. Default None: no such section.
 
     Returns
     -------
@@ -165,21 +223,22 @@ def render_report(parameters, figures, claims, run_info) -> str:
         f"<title>regensus: reproduction report</title><style>{_CSS}</style></head><body>",
         _introduction(claims, run_info),
         _claims_section(claims),
-        _figures_section(figures),
+        _figures_section([f for f in figures if not isinstance(f.number, str)]),
+        _not_shown_section(parameters, figures, energy_flow) if energy_flow else "",
         _parameters_section(parameters),
         _IMAGE_CHECK_SCRIPT,
         "</body></html>\n",
     ])
 
 
-def write_report(path, parameters, figures, claims, run_info) -> Path:
+def write_report(path, parameters, figures, claims, run_info, energy_flow=None) -> Path:
     """Render and write the report atomically.
 
     Parameters
     ----------
     path : str or Path
         Where to write ``report.html``.
-    parameters, figures, claims, run_info
+    parameters, figures, claims, run_info, energy_flow
         As for :func:`render_report`.
 
     Returns
@@ -188,7 +247,7 @@ def write_report(path, parameters, figures, claims, run_info) -> Path:
         The written file; inside a command it ends with the run's provenance record
         (:func:`regensus.output.provenance.html_block`).
     """
-    text = render_report(parameters, figures, claims, run_info)
+    text = render_report(parameters, figures, claims, run_info, energy_flow)
     # Inside a command, the provenance record of the run (as every result file has).
     text = text.replace("</body>", provenance.html_block(provenance.current()) + "</body>", 1)
     return atomic_write_text(path, text)

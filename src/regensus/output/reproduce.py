@@ -10,7 +10,7 @@ import numpy as np
 
 from regensus import __version__, checks
 from regensus.output.claims import VERDICT_RULE, evaluate_claims
-from regensus.output.figures import StudyCache, make_figure
+from regensus.output.figures import StudyCache, energy_flow_rows, make_figure
 from regensus.output.files import prepare_output_dir, write_json
 from regensus.output.report import write_report
 from regensus.parameters import ParameterSet
@@ -18,14 +18,17 @@ from regensus.studies.specs import MonteCarloSpec
 
 __all__ = ["reproduce", "REPRODUCED_FIGURES"]
 
-#: The figures a reproduction writes (Fig. 16 of the paper is a flow diagram).
-REPRODUCED_FIGURES = (7, 8, 9, 10, 11, 12, 13, 14, 15, 17)
+#: The figures a reproduction writes: the paper's (its Fig. 16 is a flow diagram), then
+#: what it does not show (the report's section "What the paper does not show").
+REPRODUCED_FIGURES = (7, 8, 9, 10, 11, 12, 13, 14, 15, 17, "energy_flow", "tradeoff")
 
 _STEPS = (
     ("frequency domain: models and COG positions (Figs 7, 8, 11, 12, 13)", (7, 8, 11, 12, 13)),
     ("sine road speed study, exact time domain and steady state (Figs 9, 10)", (9, 10)),
     ("road classes and driving cycles (Figs 14, 15)", (14, 15)),
     ("driving cycles x road classes x models, Monte Carlo (Fig. 17)", (17,)),
+    ("what the paper does not show: energy flow, comfort and road holding (expected values)",
+     ("energy_flow", "tradeoff")),
 )
 
 
@@ -140,6 +143,7 @@ def reproduce(out, realizations: int = 100, seed: int = 1, parameters: Parameter
         "verdict_rule": VERDICT_RULE,
     }
     write_json(directory / "summary.json", summary)
-    write_report(directory / "report.html", params, figures, claims, run_info)
+    write_report(directory / "report.html", params, figures, claims, run_info,
+                 energy_flow_rows(cache.energy_flow()))
     say(f"wrote {len(figures)} figures, summary.json and report.html to {directory} in {elapsed:.1f} s")
     return summary
