@@ -20,11 +20,11 @@ from cli_helpers import PNG_MAGIC
 
 @pytest.fixture(scope="module")
 def made(tmp_path_factory):
-    """One ``figure 9 tradeoff --out`` run: its directory and stdout."""
+    """One ``figure 9 tradeoff energy_flow --out`` run: its directory and stdout."""
     out = tmp_path_factory.mktemp("tradeoff")
     stdout = io.StringIO()
     with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
-        code = main(["figure", "9", "tradeoff", "--out", str(out)])
+        code = main(["figure", "9", "tradeoff", "energy_flow", "--out", str(out)])
     assert code == 0
     return out, stdout.getvalue()
 
@@ -38,7 +38,8 @@ def test_the_figure_is_made(made):
     out, stdout = made
     assert (out / "tradeoff.png").read_bytes()[:8] == PNG_MAGIC
     assert (out / "tradeoff.svg").read_text().lstrip().startswith("<?xml")
-    assert "tradeoff: " in stdout and "Fig. 9: " in stdout
+    assert "tradeoff: " in stdout and "Fig. 9: " in stdout and "energy_flow: " in stdout
+    assert (out / "energy_flow.png").read_bytes()[:8] == PNG_MAGIC
     rows, names = _rows(out)
     assert names == ["model", "road_class", "speed_m_per_s", *FLAT_NAMES]
     assert len(rows) == 3 * 5 * 36
