@@ -123,6 +123,12 @@ def baseline_energy_flow(parameters: ParameterSet | None = None, model_name: str
             cases.append(EnergyFlowCase(
                 f"{cycle.name} on class {letter}", letter, cycle.name, cycle.mean_speed_m_per_s,
                 "quasi-stationary: the time average over the cycle (stops included) of the "
-                "expected values at the instantaneous speed", quasi_stationary_merit(
-                    cycle, speeds, merits)))
+                "expected values at the instantaneous speed",
+                _as_groups(quasi_stationary_merit(cycle, speeds, merits))))
     return tuple(cases)
+
+
+def _as_groups(merit) -> dict:
+    """The groups of :func:`~regensus.studies.merits.merit_groups`, from figures of merit or
+    from groups already (what :func:`~regensus.studies.cycle.quasi_stationary_merit` returns)."""
+    return merit if isinstance(merit, dict) else merit_groups(merit)
