@@ -41,7 +41,7 @@ class FigureKey(click.ParamType):
 @common_options
 @resume_option
 def figure(ctx, numbers, realizations, seed, quiet):
-    """Make figures of the paper by number (7-15, 17), or 'tradeoff': PNG, SVG and CSV into --out.
+    """Make figures by number (the paper's 7-15, 17) or name (tradeoff, energy_flow): PNG, SVG, CSV.
 
     \f
     Parameters
@@ -50,7 +50,7 @@ def figure(ctx, numbers, realizations, seed, quiet):
         The common options (``--out`` is required).
     numbers : tuple of int or str
         Figure numbers of the paper, or names of the figures it does not have
-        (``tradeoff``).
+        (``tradeoff``, ``energy_flow``).
     realizations : int
         Road realizations for Fig. 17 (>= 2); default 100.
     seed : int
