@@ -83,24 +83,28 @@ def test_cycle_quasi_stationary_figures_on_a_constant_speed_equal_the_road_value
                       parameters=PARAMS, seat_m=SEAT)
     for name in ("quarter", "full"):
         case = study[("C", "steady", name)]
+        assert case.expected_merit.kind == "quasi-stationary"
+        quasi = merit_groups(case.expected_merit)
         expected = merit_groups(road[name].expected_merit)
         for group, key, corner in merit_leaves(expected):
-            got = case.expected_merit[group][key]
+            got = quasi[group][key]
             want = expected[group][key]
             got, want = (got, want) if corner is None else (got[corner], want[corner])
             # 2001 integration points here, 4001 in road: the same integral to 1e-8.
             assert _close(got, want, 1e-8), (name, group, key, corner, got, want)
-        assert _close(case.expected_merit["energy_flow_w"]["harvested"],
-                      case.expected_total_power_w, 1e-9)
+        assert _close(case.expected_merit.energy_flow.harvested_w, case.expected_total_power_w, 1e-9)
+        flat, want = case.expected_merit.flat(), road[name].expected_merit.flat()
+        assert {k for k, v in flat.items() if v is None} == {k for k, v in want.items() if v is None}
+        assert all(_close(flat[k], v, 1e-8) for k, v in want.items() if v is not None)
         assert case.simulated_merit is not None
         # Class E is 16 x class C's Gd(n0): powers x 16, RMS values x 4; no simulated
         # figures for the class not simulated (a fraction of time does not scale).
         other = study[("E", "steady", name)]
         assert other.simulated_merit is None
-        assert _close(other.expected_merit["energy_flow_w"]["road_input"],
-                      16 * case.expected_merit["energy_flow_w"]["road_input"], 1e-9)
-        assert _close(other.expected_merit["comfort"]["body_acceleration_rms_m_per_s2"],
-                      4 * case.expected_merit["comfort"]["body_acceleration_rms_m_per_s2"], 1e-9)
+        assert _close(other.expected_merit.energy_flow.road_input_w,
+                      16 * case.expected_merit.energy_flow.road_input_w, 1e-9)
+        assert _close(other.expected_merit.comfort.body_acceleration_rms_m_per_s2,
+                      4 * case.expected_merit.comfort.body_acceleration_rms_m_per_s2, 1e-9)
 
 
 def test_quasi_stationary_average_takes_rms_values_through_their_mean_squares():

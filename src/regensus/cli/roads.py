@@ -145,7 +145,7 @@ def _road_report(study, speed: float, tracks: int, seed: int) -> tuple[dict, lis
 
 
 class _Groups:
-    """A road result's expected groups and simulated estimate, as a cycle case holds them."""
+    """A result's expected groups and its simulated estimate, for the CSV columns."""
 
     def __init__(self, expected_merit: dict, simulated_merit) -> None:
         self.expected_merit, self.simulated_merit = expected_merit, simulated_merit
@@ -255,7 +255,7 @@ def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realiza
 
 def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
     """The cycle command's JSON object and text lines."""
-    from regensus.studies.merits import flat_figures
+    from regensus.studies.merits import flat_figures, merit_groups
 
     (name,) = study.cycle_names
     letter = study.road_classes[0]
@@ -273,15 +273,16 @@ def _cycle_report(study, tracks: int, seed: int) -> tuple[dict, list[str]]:
         entry = case.to_dict()
         entry.pop("road_class"), entry.pop("cycle")
         simulated = None if case.simulated_merit is None else case.simulated_merit.groups
-        entry.update(merit_json(case.expected_merit, simulated))
+        expected = merit_groups(case.expected_merit)
+        entry.update(merit_json(expected, simulated))
         data[model] = entry
         lines.append(
             f"  {model:8s} {case.mean_total_power_w:.6g} W, {100 * case.confidence:g} % CI "
             f"[{case.ci_low_w:.6g}, {case.ci_high_w:.6g}]; moving time {case.mean_moving_power_w:.6g} W; "
             f"quasi-stationary expected {case.expected_total_power_w:.6g} W "
             f"(x{case.vehicle_scale} per vehicle)")
-        lines.append("           " + merit_line(flat_figures(case.expected_merit),
-                                                case.expected_merit["comfort"], "quasi-stationary"))
+        lines.append("           " + merit_line(flat_figures(expected), expected["comfort"],
+                                                "quasi-stationary"))
         if simulated is not None:
             lines.append("           " + merit_line(_means(case.simulated_merit.flat),
                                                     _means(simulated["comfort"]), "Monte Carlo"))
@@ -305,9 +306,12 @@ def _write_cycle_files(out, study, data: dict, seed: int) -> str:
     write_csv(out / "cycle_realizations.csv", columns,
               f"{name}, class {letter}, seed {seed}: cycle-averaged total harvested power "
               f"per realization (model's own total)")
+    from regensus.studies.merits import merit_groups
+
     cases = [study.cases[(letter, name, m)] for m in study.model_names]
     columns = {"model": list(study.model_names), "vehicle_scale": [c.vehicle_scale for c in cases]}
-    columns.update(_merit_columns(cases))
+    columns.update(_merit_columns([_Groups(merit_groups(c.expected_merit), c.simulated_merit)
+                                   for c in cases]))
     write_csv(out / "cycle_merit.csv", columns,
               f"{name}, class {letter}: figures of merit per model, quasi-stationary expected "
               f"values and Monte Carlo means with intervals (model's own totals)")

@@ -38,13 +38,14 @@ from regensus.excitation.iso8608 import class_power_factor
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE
 from regensus.parameters import ParameterSet
 from regensus.model.outputs import check_body_point
-from regensus.solvers.merit import expected_merit_grid
+from regensus.solvers.merit import FiguresOfMerit, expected_merit_grid
 from regensus.solvers.stochastic import expected_power
 from regensus.studies.drive import DEFAULT_CYCLE_STEP_S, DriveSetup, build_models
 from regensus.studies.montecarlo import (ConfidenceInterval, confidence_interval,
                                           separation_warnings)
 from regensus.studies.merits import (MeritEstimate, average_groups, merit_estimate,
-                                     merit_groups, merit_vector, simulated_merit_request)
+                                     merit_from_groups, merit_groups, merit_vector,
+                                     simulated_merit_request)
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 
 __all__ = ["DEFAULT_CYCLE_STEP_S", "PAPER_CLASSES", "PAPER_CYCLES", "PAPER_DRIVES", "PAPER_ROADS",
@@ -94,9 +95,8 @@ class CycleCase:
     expected_per_rsa_power_w : dict of str to float, optional
         ``expected_total_power_w`` per shock absorber (they sum to the total) [W]; default
         empty.
-    expected_merit : dict, optional
-        Quasi-stationary figures of merit, stops included, in the groups of
-        :func:`~regensus.studies.merits.merit_groups` (:func:`quasi_stationary_merit`);
+    expected_merit : FiguresOfMerit, optional
+        Quasi-stationary figures of merit, stops included (:func:`quasi_stationary_merit`);
         default None.
     simulated_merit : MeritEstimate, optional
         The simulated figures of merit over the whole cycle, Monte Carlo means with
@@ -120,7 +120,7 @@ class CycleCase:
     expected_moving_power_w: float
     mean_per_rsa_power_w: dict = field(default_factory=dict)
     expected_per_rsa_power_w: dict = field(default_factory=dict)
-    expected_merit: dict | None = None
+    expected_merit: FiguresOfMerit | None = None
     simulated_merit: MeritEstimate | None = None
 
     def to_dict(self) -> dict:
@@ -291,10 +291,12 @@ def quasi_stationary_merit(cycle: DrivingCycle, speeds_m_per_s, merits) -> dict:
 
     Returns
     -------
-    dict
-        The groups of :func:`~regensus.studies.merits.merit_groups`.
+    FiguresOfMerit
+        ``kind = "quasi-stationary"`` (no speed; the harvested power is not split per RSA:
+        ``CycleCase.expected_per_rsa_power_w`` has it).
     """
-    return average_groups([merit_groups(m) for m in merits], _time_weights(cycle, speeds_m_per_s))
+    groups = average_groups([merit_groups(m) for m in merits], _time_weights(cycle, speeds_m_per_s))
+    return merit_from_groups(groups, merits[0], "quasi-stationary")
 
 
 def _specs(items, kind: type, name: str) -> tuple:

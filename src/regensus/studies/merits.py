@@ -29,12 +29,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from regensus.solvers.merit import FiguresOfMerit
+from regensus.solvers.merit import (Comfort, EnergyFlow, FiguresOfMerit, RoadHolding,
+                                    WorkingSpace)
 from regensus.solvers.weighting import comfort_band
 from regensus.studies.montecarlo import ConfidenceInterval, confidence_interval
 
 __all__ = ["GROUPS", "MERIT_SLOTS", "MeritEstimate", "average_groups", "flat_figures",
-           "merit_estimate", "merit_groups", "merit_leaves", "merit_vector",
+           "merit_estimate", "merit_from_groups", "merit_groups", "merit_leaves", "merit_vector",
            "simulated_merit_request"]
 
 #: The groups, in the order reported.
@@ -104,6 +105,38 @@ def merit_groups(merit: FiguresOfMerit) -> dict:
                           "coil": e.coil_w, "harvested": e.harvested_w,
                           "dissipated": e.dissipated_w, "efficiency": e.efficiency},
     }
+
+
+def merit_from_groups(groups: dict, template: FiguresOfMerit, kind: str) -> FiguresOfMerit:
+    """The figures of merit holding `groups` (numbers), the inverse of :func:`merit_groups`.
+
+    Parameters
+    ----------
+    groups : dict
+        Groups of numbers (:func:`average_groups`).
+    template : FiguresOfMerit
+        Figures of the same model and seat (gives the model name, the seat and the
+        per-RSA harvested split's corners).
+    kind : str
+        What the figures are, e.g. ``"quasi-stationary"``.
+
+    Returns
+    -------
+    FiguresOfMerit
+        ``speed_m_per_s`` and ``frequency_hz`` None; ``harvested_per_rsa_w`` empty.
+    """
+    c, h, s, e = (groups["comfort"], groups["road_holding"], groups["working_space"],
+                  groups["energy_flow_w"])
+    comfort = Comfort(c["body_acceleration_rms_m_per_s2"], c["weighted_acceleration_rms_m_per_s2"],
+                      c["comfort_band"], c.get("pitch_acceleration_rms_rad_per_s2"),
+                      c.get("roll_acceleration_rms_rad_per_s2"), template.comfort.seat_m,
+                      c.get("seat_weighted_acceleration_rms_m_per_s2"), c.get("seat_comfort_band"))
+    holding = RoadHolding(dict(h["static_load_n"]), dict(h["tyre_force_rms_n"]),
+                          dict(h["tyre_load_ratio"]), dict(h["lift_off_probability"]))
+    space = WorkingSpace(s["max_stroke_m"], dict(s["stroke_rms_m"]), dict(s["stroke_exceedance"]))
+    flow = EnergyFlow(e["road_input"], e["tyre_damping"], e["shock_damping"], e["loss_damping"],
+                      e["coil"], e["harvested"], {})
+    return FiguresOfMerit(template.model_name, kind, None, None, comfort, holding, space, flow)
 
 
 def merit_leaves(groups: dict) -> tuple:
