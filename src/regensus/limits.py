@@ -32,7 +32,7 @@ MAX_SPEEDS = 100_000
 MAX_WORKERS = 256
 
 
-def check_sample_count(n: int, what: str) -> int:
+def check_sample_count(n: int, what: str, fits: str = "") -> int:
     """Reject a run whose sample count would not fit in memory, naming what asked for it.
 
     Parameters
@@ -41,6 +41,9 @@ def check_sample_count(n: int, what: str) -> int:
         Number of time samples the run needs.
     what : str
         What asked for them, for the message ("sine road at 20 m/s").
+    fits : str, optional
+        What smaller request would fit, for the message ("at step_s = 0.001 a duration_s
+        <= 2.99e+04 s fits"); default: shorten the run or use a coarser step.
 
     Returns
     -------
@@ -50,11 +53,13 @@ def check_sample_count(n: int, what: str) -> int:
     Raises
     ------
     regensus.errors.InputError
-        ``WHAT, samples = N: must be at most 3e+07 ...`` when `n` is larger.
+        ``WHAT, samples = N: must be at most 3e+07 (...)`` when `n` is larger.
     """
     if n > MAX_SAMPLES:
-        # ``sine road at 20 m/s, wavelength 1 m, samples = 40000000: must be at most ...``
-        raise checks.invalid(f"{what}, samples", int(n),
-                             f"must be at most {MAX_SAMPLES:.3g} (shorten the run or use a "
-                             "coarser step)")
+        # ``sine road at 20 m/s, wavelength 1 m, samples = 40000000: must be at most ...``;
+        # a count of hundreds of digits (a step of 1e-300) is shown in three.
+        shown = int(n) if n < 1e16 else float(f"{float(n):.3g}")
+        raise checks.invalid(f"{what}, samples", shown,
+                             f"must be at most {MAX_SAMPLES:.3g} "
+                             f"({fits or 'shorten the run or use a coarser step'})")
     return n

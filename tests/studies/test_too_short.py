@@ -92,3 +92,48 @@ def test_check_long_enough_names_what_it_checks():
                                          r"quarter; it lasts 1 s\)$"):
         check_long_enough("cycle", "x", 1.0, [build_model("quarter")])
     check_long_enough("duration_s", 4.17, 4.17, [build_model("quarter")])
+
+
+# --- a crawl that covers too little road, and a run of too many samples ----------------------
+
+def _prepare(speed_m_per_s: float, duration_s: float, step_s=None):
+    from regensus.studies.drive import prepare_drive
+
+    return prepare_drive(DriveSpec(speed_m_per_s=speed_m_per_s, duration_s=duration_s,
+                                   step_s=step_s), RoadSpec("C"), [build_model("quarter")])
+
+
+def test_a_crawl_covering_less_than_three_shortest_wavelengths_is_refused_with_what_would_do():
+    from regensus.studies.drive import MIN_ROAD_WAVELENGTHS
+
+    # 1e-4 m/s for 60 s covers 6 mm of a road whose shortest wavelength is 1 / 2.83 m.
+    with pytest.raises(InputError) as refused:
+        _prepare(1e-4, 60.0)
+    message = str(refused.value)
+    assert message.startswith("speed_m_per_s = 0.0001: must cover >= 1.07 m of road")
+    needed_s = float(re.search(r"a duration_s >= ([0-9.e+-]+) s would do", message).group(1))
+    assert needed_s * 1e-4 >= MIN_ROAD_WAVELENGTHS / 2.83
+    _prepare(1e-4, needed_s, step_s=0.05)  # the duration named is accepted
+    with pytest.raises(InputError, match="must cover"):
+        _prepare(1e-4, needed_s * 0.99, step_s=0.05)
+
+
+def test_a_cycle_that_barely_moves_is_refused():
+    crawl = DrivingCycle("crawl", [0.0, 10.0, 20.0], [0.0, 1e-7, 0.0])
+    with pytest.raises(InputError, match=r"^cycle = 'crawl': must cover >= 1.07 m of road .*"
+                                         r"it covers 1e-06 m\)$"):
+        cycle_study(RoadSpec("C"), DriveSpec(cycle=crawl), RUNS, ("quarter",))
+
+
+def test_too_many_samples_in_one_run_name_a_step_and_a_duration_that_fit():
+    from regensus.limits import MAX_SAMPLES
+
+    with pytest.raises(InputError) as refused:
+        _prepare(20.0, 1000.0, step_s=1e-5)
+    message = str(refused.value)
+    step = float(re.search(r"a step_s >= ([0-9.e+-]+) s, or", message).group(1))
+    longest = float(re.search(r"a duration_s <= ([0-9.e+-]+) s fits\)", message).group(1))
+    assert _prepare(20.0, 1000.0, step_s=step).time_s.size <= MAX_SAMPLES
+    assert _prepare(20.0, longest, step_s=1e-5).time_s.size <= MAX_SAMPLES
+    with pytest.raises(InputError, match="samples = 7.92e\\+301: must be at most"):
+        _prepare(20.0, 60.0, step_s=1e-300)

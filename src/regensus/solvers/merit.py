@@ -309,7 +309,9 @@ def _figures(setup: _Setup, moments: Moments, scale: float, kind: str, speed, fr
     model = plan.model
     values = {n: _rms(moments.mean_square[i] * scale) for i, n in enumerate(plan.names)}
     weighted = [_rms(w * scale) for w in moments.weighted]
-    powers = {n: p * scale for n, p in moments.powers.items()}
+    # Each is the mean of a dissipation (or, for the road's input, of their sum in the steady
+    # state): >= 0 exactly, so a negative value is rounding (-1.7e-24 W at a crawl).
+    powers = {n: max(0.0, p * scale) for n, p in moments.powers.items()}
     numbers = list(values.values()) + weighted + list(powers.values())
     if not all(math.isfinite(v) for v in numbers):
         raise checks.invalid(check_name, check_value, "must keep the figures of merit finite "

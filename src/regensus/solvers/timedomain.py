@@ -457,7 +457,9 @@ class TimeDomainSimulator:
         """The :class:`TimeDomainResult` of one LTI run."""
         names = self.model.corner_names
         means = result.interval.means
-        per_rsa = {c: float(means[f"harvested_{c}"]) for c in names}
+        # R_e I^2 integrates to >= 0 exactly; a negative mean is rounding (a crawl's -4.6e-19 W),
+        # which would read as a negative power.
+        per_rsa = {c: max(0.0, float(means[f"harvested_{c}"])) for c in names}
         return TimeDomainResult(
             model_name=self.model.name,
             corner_names=names,
@@ -508,7 +510,8 @@ def _input_columns(u: Callable[[int, int], np.ndarray], columns: Sequence[int], 
 
 
 def _harvested_j(window: IntervalIntegrals, corner_names: Sequence[str]) -> float:
-    return sum(window.integrals[f"harvested_{c}"] for c in corner_names)
+    # Each RSA's R_e I^2 integral is >= 0 exactly: a negative one is rounding.
+    return sum(max(0.0, window.integrals[f"harvested_{c}"]) for c in corner_names)
 
 
 def _energy_account(whole: IntervalIntegrals, corner_names: Sequence[str]) -> EnergyAccount:

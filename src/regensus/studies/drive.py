@@ -41,7 +41,7 @@ from regensus.excitation.cycles import DrivingCycle
 from regensus.excitation.profiles import RoadProfile, generate_road
 from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
 from regensus.errors import InputError
-from regensus.limits import check_sample_count
+from regensus.limits import MAX_SAMPLES, check_sample_count
 from regensus.model.assembly import SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.solvers.timedomain import TimeDomainResult, TimeDomainSimulator
@@ -86,6 +86,43 @@ ROAD_MARGIN_M = 1.0
 #: shorter time mean is one slow swing, not an average, and its spread across
 #: realizations says nothing about the power.
 MIN_TIME_CONSTANTS = 3
+
+#: A Monte Carlo drive's averaging window (a constant speed's, or a cycle's moving part)
+#: covers at least this many of the road's shortest wavelengths 1 / n_max: a crawl that
+#: covers less sees one slow piece of one road, so its mean is rounding, not an average
+#: (1e-8 m/s gave 2.3e-19 W against an expected 2.4e-50 W, with a 99 % interval up to 1e9 W).
+MIN_ROAD_WAVELENGTHS = 3
+
+
+def check_covers_road(name: str, value, distance_m: float, road: RoadSpec,
+                      fix: str) -> None:
+    """Refuse a drive covering fewer than :data:`MIN_ROAD_WAVELENGTHS` of the road's
+    shortest wavelengths.
+
+    Parameters
+    ----------
+    name : str
+        What is checked, for the message (``"speed_m_per_s"``, ``"cycle"``).
+    value : object
+        Its value as given, for the message.
+    distance_m : float
+        The road it covers while averaging [m].
+    road : RoadSpec
+        The road (its band's top ``n_max_cycles_per_m``).
+    fix : str
+        What would do, for the message ("or a duration_s >= 1.06e+04 s").
+
+    Raises
+    ------
+    regensus.errors.InputError
+        ``NAME = VALUE: must cover >= D m of road (...)``.
+    """
+    shortest = 1.0 / road.n_max_cycles_per_m
+    needed = MIN_ROAD_WAVELENGTHS * shortest
+    if distance_m < needed:
+        raise checks.invalid(name, value, f"must cover >= {three_digits(needed, True):g} m of "
+                             f"road while averaging ({MIN_ROAD_WAVELENGTHS} of its shortest "
+                             f"wavelengths, {shortest:.3g} m; it covers {distance_m:.3g} m{fix})")
 
 # Samples per period of the road content that the default constant-speed step gives at least.
 _DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
@@ -350,14 +387,25 @@ def prepare_drive(drive: DriveSpec, road: RoadSpec,
     if drive.is_cycle:
         prepared = _prepare_cycle(drive, step)
         check_long_enough("cycle", prepared.name, prepared.cycle.duration_s, models)
+        check_covers_road("cycle", prepared.name, prepared.cycle.distance_m, road, "")
         return prepared
     check_long_enough("duration_s", drive.duration_s, drive.duration_s, models)
     check_transient_tolerance(drive.transient_tolerance)
     v = drive.speed_m_per_s
+    needed_s = MIN_ROAD_WAVELENGTHS / (road.n_max_cycles_per_m * v)
+    check_covers_road("speed_m_per_s", v, v * drive.duration_s, road,
+                      f"; a duration_s >= {three_digits(needed_s, True):.3g} s would do")
     settle = max(transient_time_s(m, drive.transient_tolerance) for m in models)
     n_settle = math.ceil(settle / step)
+    longest_s = (MAX_SAMPLES - n_settle - 1) * step
+    coarsest = three_digits((settle + drive.duration_s) / (MAX_SAMPLES - 2), True)
+    shorter = longest_s >= MIN_TIME_CONSTANTS * slowest_time_constant_s(models)[0]
+    fits = [f"a step_s >= {coarsest:.3g} s"] if drive.step_s is not None or not shorter else []
+    if shorter:
+        fits.append(f"at step_s = {step:g} a duration_s <= {three_digits(longest_s, False):.3g} s")
+    fits = ", or ".join(fits) + " fits"
     n_total = check_sample_count(n_settle + math.ceil(drive.duration_s / step) + 1,
-                                 f"duration_s = {drive.duration_s:g} at step_s = {step:g}")
+                                 f"duration_s = {drive.duration_s:g} at step_s = {step:g}", fits)
     time_s = step * np.arange(n_total)
     return PreparedDrive(name=f"{v:g} m/s", spec=drive, speed=v, step_s=step, time_s=time_s,
                          distance_m=v * time_s[-1], max_speed_m_per_s=v,
