@@ -31,3 +31,33 @@ def test_one_vehicle_file_still_applies(tmp_path, capsys):
     code, out, err = run(capsys, "params", "--vehicle", vehicle, "--json")
     assert code == 0, err
     assert '"body_mass_kg": 1500.0' in out
+
+
+def _value_options(command):
+    import click
+
+    return [p for p in command.params if isinstance(p, click.Option) and not p.multiple
+            and not p.is_flag and p.nargs == 1]
+
+
+def test_every_single_value_option_of_every_command_given_twice_is_refused(capsys):
+    # Click keeps the last of a repeated option in silence (--speed 1 --speed 2 ran at 2 m/s).
+    from regensus.cli import cli
+
+    checked = 0
+    for name, command in cli.commands.items():
+        for param in _value_options(command):
+            option = [o for o in param.opts if o.startswith("--")][0]
+            code, out, err = run(capsys, name, option, "1", f"{option}=2")
+            assert code == 2 and out == "", (name, option, err)
+            assert err == (f"regensus: error: {option} = ['1', '2']: must be given at most "
+                           f"once (see 'regensus {name} --help')\n"), err
+            checked += 1
+    assert checked >= 30
+
+
+def test_repeatable_options_stay_repeatable(capsys):
+    code, out, err = run(capsys, "params", "--set", "vehicle.body_mass_kg=1000", "--set",
+                         "vehicle.wheel_mass_kg=45", "--json")
+    assert code == 0, err
+    assert '"body_mass_kg": 1000.0' in out and '"wheel_mass_kg": 45.0' in out

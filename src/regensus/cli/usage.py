@@ -70,7 +70,33 @@ class Group(click.Group):
             raise click.UsageError(message("command", checks.format_value(name), rule), ctx)
         cmd_name, command, rest = super().resolve_command(ctx, args)
         ctx.meta[_ARGS_KEY] = list(rest)
+        if command is not None and not ctx.resilient_parsing:
+            _refuse_repeated_options(command, rest, ctx)
         return cmd_name, command, rest
+
+
+def _refuse_repeated_options(command: click.Command, args: list, ctx) -> None:
+    """Refuse an option that takes one value given twice (click keeps the last in silence:
+    ``--speed 1 --speed 2`` ran at 2 m/s)."""
+    single = {opt: param for param in command.params if isinstance(param, click.Option)
+              and not param.multiple and not param.is_flag and param.nargs == 1
+              for opt in param.opts if opt.startswith("--")}
+    seen: dict = {}
+    tokens = iter(args)
+    for token in tokens:
+        if token == "--":
+            break
+        name, equals, value = token.partition("=")
+        if name not in single:
+            continue
+        if not equals:
+            value = next(tokens, "")
+        seen.setdefault(single[name], []).append(value)
+    for param, values in seen.items():
+        if len(values) > 1:
+            # ctx None: the message points at the command's --help, not the group's.
+            raise click.UsageError(message(_name(param), checks.format_value(values),
+                                           "must be given at most once"))
 
 
 def _name(param) -> str:
