@@ -26,10 +26,9 @@ from regensus.studies.drive import (
     build_models,
     default_step_s,
     prepare_drive,
-    slowest_decay_rate_1_per_s,
     stop_windows_s,
-    transient_time_s,
 )
+from regensus.studies.run_length import slowest_decay_rate_1_per_s, transient_time_s
 from regensus.studies.montecarlo import realization_seeds
 from regensus.studies.road import road_study
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec

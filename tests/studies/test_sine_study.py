@@ -19,7 +19,7 @@ from regensus.cli import main
 from regensus.errors import InputError
 from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, build_model
-from regensus.studies.drive import slowest_decay_rate_1_per_s
+from regensus.studies.run_length import slowest_decay_rate_1_per_s
 from regensus.studies.sine import PAPER_SPEEDS_M_PER_S, sine_speed_study
 
 SPEEDS = (0.0, 1.0, 10.0, 30.0)

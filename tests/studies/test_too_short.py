@@ -13,7 +13,7 @@ from regensus.errors import InputError
 from regensus.excitation.cycles import DrivingCycle
 from regensus.model.assembly import build_model
 from regensus.studies.cycle import cycle_study
-from regensus.studies.drive import (
+from regensus.studies.run_length import (
     MIN_TIME_CONSTANTS,
     check_long_enough,
     slowest_decay_rate_1_per_s,
@@ -104,7 +104,7 @@ def _prepare(speed_m_per_s: float, duration_s: float, step_s=None):
 
 
 def test_a_crawl_covering_less_than_three_shortest_wavelengths_is_refused_with_what_would_do():
-    from regensus.studies.drive import MIN_ROAD_WAVELENGTHS
+    from regensus.studies.run_length import MIN_ROAD_WAVELENGTHS
 
     # 1e-4 m/s for 60 s covers 6 mm of a road whose shortest wavelength is 1 / 2.83 m.
     with pytest.raises(InputError) as refused:

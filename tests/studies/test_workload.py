@@ -24,7 +24,8 @@ from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.studies import drive as drive_module
 from regensus.studies import workload
 from regensus.studies.cycle import PAPER_DRIVES, PAPER_ROADS, cycle_study
-from regensus.studies.drive import DriveSetup, build_models, transient_time_s
+from regensus.studies.drive import DriveSetup, build_models
+from regensus.studies.run_length import transient_time_s
 from regensus.studies.road import road_study
 from regensus.studies.sine import sine_speed_study, sine_time_work
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec

@@ -4,10 +4,10 @@ A Monte Carlo study of harvested power drives every model along every drive over
 realization of one random road. What that takes is the same for a constant speed and a
 driving cycle, so it is done once, here (:class:`DriveSetup`):
 
-* the refusal of a drive too short to average over: a constant speed's averaging time, a
-  cycle's duration and the start transient must each last at least
-  :data:`MIN_TIME_CONSTANTS` time constants of the slowest mode (1 / its decay rate),
-  else the error names the shortest that would do;
+* the refusal of a drive too short to average over (:mod:`regensus.studies.run_length`):
+  a constant speed's averaging time, a cycle's duration and the start transient must each
+  last at least a few time constants of the slowest mode, and the averaging must cover a
+  few of the road's shortest wavelengths, else the error names what would do;
 * the time grid of each drive at its step: a constant speed adds the start transient (until
   the slowest mode's envelope is below the drive's ``transient_tolerance``) before its
   averaging time; a cycle is sampled from its first to its last whole step;
@@ -46,6 +46,10 @@ from regensus.model.assembly import SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.solvers.timedomain import TimeDomainResult, TimeDomainSimulator
 from regensus.studies.montecarlo import default_workers, run_realizations
+from regensus.studies.run_length import (MIN_ROAD_WAVELENGTHS, MIN_TIME_CONSTANTS,
+                                        check_covers_road, check_long_enough,
+                                        check_transient_tolerance, slowest_time_constant_s,
+                                        transient_time_s)
 from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 from regensus.studies.workload import (WorkEstimate, check_drive_work, drive_work,
                                        drives_too_long, road_fft_points, three_digits)
@@ -53,19 +57,13 @@ from regensus.studies.workload import (WorkEstimate, check_drive_work, drive_wor
 __all__ = [
     "DEFAULT_CYCLE_STEP_S",
     "DEFAULT_STEP_S",
-    "MIN_TIME_CONSTANTS",
     "ROAD_MARGIN_M",
     "DriveSetup",
     "PreparedDrive",
     "build_models",
-    "check_long_enough",
-    "check_transient_tolerance",
     "default_step_s",
     "prepare_drive",
-    "slowest_decay_rate_1_per_s",
-    "slowest_time_constant_s",
     "stop_windows_s",
-    "transient_time_s",
 ]
 
 #: Default simulation step of cycle runs [s] (800 Hz). The first-order-hold input makes the
@@ -81,161 +79,8 @@ DEFAULT_STEP_S = 1e-3
 #: The road reaches this far beyond the front axle's last position [m].
 ROAD_MARGIN_M = 1.0
 
-#: A drive, its averaging time and its skipped start transient last at least this many time
-#: constants of the slowest mode (1 / its decay rate; 1.39 s for the paper's vehicle): a
-#: shorter time mean is one slow swing, not an average, and its spread across
-#: realizations says nothing about the power.
-MIN_TIME_CONSTANTS = 3
-
-#: A Monte Carlo drive's averaging window (a constant speed's, or a cycle's moving part)
-#: covers at least this many of the road's shortest wavelengths 1 / n_max: a crawl that
-#: covers less sees one slow piece of one road, so its mean is rounding, not an average
-#: (1e-8 m/s gave 2.3e-19 W against an expected 2.4e-50 W, with a 99 % interval up to 1e9 W).
-MIN_ROAD_WAVELENGTHS = 3
-
-
-def check_covers_road(name: str, value, distance_m: float, road: RoadSpec,
-                      fix: str) -> None:
-    """Refuse a drive covering fewer than :data:`MIN_ROAD_WAVELENGTHS` of the road's
-    shortest wavelengths.
-
-    Parameters
-    ----------
-    name : str
-        What is checked, for the message (``"speed_m_per_s"``, ``"cycle"``).
-    value : object
-        Its value as given, for the message.
-    distance_m : float
-        The road it covers while averaging [m].
-    road : RoadSpec
-        The road (its band's top ``n_max_cycles_per_m``).
-    fix : str
-        What would do, for the message ("or a duration_s >= 1.06e+04 s").
-
-    Raises
-    ------
-    regensus.errors.InputError
-        ``NAME = VALUE: must cover >= D m of road (...)``.
-    """
-    shortest = 1.0 / road.n_max_cycles_per_m
-    needed = MIN_ROAD_WAVELENGTHS * shortest
-    if distance_m < needed:
-        raise checks.invalid(name, value, f"must cover >= {three_digits(needed, True):g} m of "
-                             f"road while averaging ({MIN_ROAD_WAVELENGTHS} of its shortest "
-                             f"wavelengths, {shortest:.3g} m; it covers {distance_m:.3g} m{fix})")
-
 # Samples per period of the road content that the default constant-speed step gives at least.
 _DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
-
-
-def slowest_decay_rate_1_per_s(model: SuspensionModel) -> float:
-    """Smallest -Re(lambda) over the model's poles [1/s].
-
-    Parameters
-    ----------
-    model : SuspensionModel
-        The model.
-
-    Returns
-    -------
-    float
-    """
-    return float(np.min(-np.linalg.eigvals(model.state_space.A).real))
-
-
-def transient_time_s(model: SuspensionModel, tolerance: float) -> float:
-    """Time after which the slowest mode's envelope ``exp(-sigma t)`` is below `tolerance` [s].
-
-    Parameters
-    ----------
-    model : SuspensionModel
-        The model.
-    tolerance : float
-        Envelope at which the start transient counts as over, in (0, 1).
-
-    Returns
-    -------
-    float
-        ``ln(1 / tolerance) / sigma``, sigma the slowest decay rate.
-    """
-    return math.log(1.0 / tolerance) / slowest_decay_rate_1_per_s(model)
-
-
-def slowest_time_constant_s(models: Sequence[SuspensionModel]) -> tuple[float, str]:
-    """The longest time constant ``1 / sigma`` over `models` [s], and the model it is of.
-
-    Parameters
-    ----------
-    models : sequence of SuspensionModel
-        At least one model.
-
-    Returns
-    -------
-    tau_s : float
-        The time constant [s].
-    model_name : str
-        The model with it.
-    """
-    taus = [(1.0 / slowest_decay_rate_1_per_s(m), m.name) for m in models]
-    return max(taus, key=lambda item: item[0])
-
-
-def check_long_enough(name: str, value, duration_s: float,
-                      models: Sequence[SuspensionModel]) -> None:
-    """Refuse a time shorter than :data:`MIN_TIME_CONSTANTS` slowest time constants.
-
-    Parameters
-    ----------
-    name : str
-        What is checked, for the message (``"duration_s"``, ``"cycle"``).
-    value : object
-        Its value as given, for the message.
-    duration_s : float
-        The time it lasts [s].
-    models : sequence of SuspensionModel
-        The models driven (the slowest one counts).
-
-    Raises
-    ------
-    regensus.errors.InputError
-        ``NAME = VALUE: must last >= T s (...)``, T the shortest that would do (rounded up).
-    """
-    tau, model_name = slowest_time_constant_s(models)
-    shortest = MIN_TIME_CONSTANTS * tau
-    if duration_s < shortest:
-        lasts = "" if name == "duration_s" else f"; it lasts {duration_s:g} s"
-        raise checks.invalid(name, value, f"must last >= {three_digits(shortest, True):g} s "
-                             f"({MIN_TIME_CONSTANTS} time constants of the slowest mode, "
-                             f"{tau:.3g} s in model {model_name}{lasts})")
-
-
-def check_transient_tolerance(tolerance: float) -> float:
-    """Refuse a start-transient tolerance that skips fewer than :data:`MIN_TIME_CONSTANTS`
-    time constants (``ln(1 / tolerance)`` of them are skipped).
-
-    Parameters
-    ----------
-    tolerance : float
-        The envelope of the slowest mode at which the transient counts as over, in (0, 1).
-
-    Returns
-    -------
-    float
-        `tolerance`.
-
-    Raises
-    ------
-    regensus.errors.InputError
-        ``transient_tolerance = X: must be <= B (...)``, B the largest that would do.
-    """
-    tolerance = checks.in_interval("transient_tolerance", tolerance, 0.0, 1.0, closed="neither")
-    largest = math.exp(-MIN_TIME_CONSTANTS)
-    if tolerance > largest:
-        raise checks.invalid("transient_tolerance", tolerance,
-                             f"must be <= {three_digits(largest, False):g} (a skipped start "
-                             f"transient of at least {MIN_TIME_CONSTANTS} time constants of "
-                             f"the slowest mode)")
-    return tolerance
 
 
 def build_models(names: str | Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:

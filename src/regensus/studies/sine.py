@@ -42,7 +42,7 @@ from regensus.model.outputs import check_body_point
 from regensus.solvers.merit import DEFAULT_MAX_STROKE_M, harmonic_merit, sine_road_merit
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
-from regensus.studies.drive import check_transient_tolerance, transient_time_s
+from regensus.studies.run_length import check_transient_tolerance, transient_time_s
 from regensus.studies.merits import simulated_merit_request
 from regensus.studies.workload import WorkEstimate, check_sine_work, sine_work
 
@@ -167,7 +167,7 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
         default 20.
     transient_tolerance : float, optional
         Envelope of the slowest mode at which the transient is over, at most exp(-3)
-        (3 time constants skipped, :data:`~regensus.studies.drive.MIN_TIME_CONSTANTS`);
+        (3 time constants skipped, :data:`~regensus.studies.run_length.MIN_TIME_CONSTANTS`);
         default 1e-6. The averaging needs no such bound: after the transient the
         response is periodic, and a mean over whole periods of it is exact.
     progress : callable, optional

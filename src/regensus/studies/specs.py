@@ -190,7 +190,7 @@ class DriveSpec:
         Constant speed: averaging time after the start transient [s], > 0; default
         :data:`DEFAULT_DURATION_S` (60 s). Must be None for a cycle (it sets its duration).
         A Monte Carlo run refuses one shorter than 3 time constants of the slowest mode
-        (:data:`regensus.studies.drive.MIN_TIME_CONSTANTS`; 4.17 s for the paper's vehicle),
+        (:data:`regensus.studies.run_length.MIN_TIME_CONSTANTS`; 4.17 s for the paper's vehicle),
         and a cycle that lasts less.
     cycle : str or DrivingCycle, optional
         A built-in cycle name (NEDC, HWFET, UDDS, FTP-75; stored in its canonical
