@@ -167,3 +167,17 @@ def test_a_seat_off_the_body_is_refused_by_every_study():
             call()
     assert np.isfinite(road_study(seat_m=(1.6, -0.7)).results["full"].expected_merit.comfort
                        .seat_weighted_acceleration_rms_m_per_s2)
+
+
+def test_a_cycles_quasi_stationary_efficiency_is_harvested_over_dissipated():
+    # Averaging the ratio would count each stop (nothing harvested, nothing dissipated) as 0.
+    from regensus.excitation.cycles import DrivingCycle
+    from regensus.studies.cycle import cycle_study
+    from regensus.studies.merits import merit_groups
+    from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
+
+    stop_go = DrivingCycle("stop-go", [0.0, 10.0, 20.0, 30.0, 40.0], [0.0, 15.0, 0.0, 15.0, 0.0])
+    study = cycle_study(RoadSpec("C"), DriveSpec(cycle=stop_go), MonteCarloSpec(2, workers=1),
+                        ("quarter",))
+    flow = merit_groups(study.cases[("C", "stop-go", "quarter")].expected_merit)["energy_flow_w"]
+    assert flow["efficiency"] == pytest.approx(flow["harvested"] / flow["dissipated"], rel=1e-12)

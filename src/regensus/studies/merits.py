@@ -345,8 +345,8 @@ def average_groups(cases, weights) -> dict:
     -------
     dict
         Groups of the same layout: powers, fractions and mean squares averaged (RMS values the
-        square roots of the averaged mean squares), the comfort bands of the averaged
-        weighted RMS.
+        square roots of the averaged mean squares), the efficiency the averaged harvested over
+        the averaged dissipated power, the comfort bands of the averaged weighted RMS.
     """
     w = np.asarray(weights, dtype=float)
     template = cases[0]
@@ -360,6 +360,10 @@ def average_groups(cases, weights) -> dict:
             groups[group][key] = mean
         else:
             groups[group][key] = {**groups[group][key], corner: mean}
+    # The efficiency of the average is the ratio of the averaged powers, not the average of
+    # the ratios (stops, harvesting nothing, would count as zeros).
+    flow = groups["energy_flow_w"]
+    flow["efficiency"] = flow["harvested"] / flow["dissipated"] if flow["dissipated"] > 0 else 0.0
     comfort = groups["comfort"]
     comfort["comfort_band"] = comfort_band(comfort["weighted_acceleration_rms_m_per_s2"])
     if "seat_comfort_band" in comfort:
