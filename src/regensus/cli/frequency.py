@@ -329,7 +329,7 @@ def freq(ctx, model_name, wheel, fmin, fmax, points, cog, quantity):
 # --- calibrate ---------------------------------------------------------------------------
 
 def _write_calibration(out, data: dict, model_name: str, parameter: str, before_params,
-                       result) -> None:
+                       result) -> str:
     from regensus.model.assembly import build_model
     from regensus.output import plots
     from regensus.output.files import save_figure, write_csv, write_json
@@ -347,6 +347,7 @@ def _write_calibration(out, data: dict, model_name: str, parameter: str, before_
     fig = plots.plot_calibration(before, after, parameter, result.initial_value, result.value)
     save_figure(fig, out / "calibration.png")
     plots.close(fig)
+    return f"wrote calibration.json, calibration.csv and calibration.png to {out}"
 
 
 @click.command()
@@ -387,12 +388,12 @@ def calibrate(ctx, target_peak_hz, model_name, parameter):
                        for j in result.jumps],
         "derived": result.parameters.to_dict()["derived"],
     }
-    out = ctx.output_dir()
-    if out is not None:
-        _write_calibration(out, data, model_name, parameter, ctx.parameters, result)
-    ctx.emit(data, f"{result.parameter} = {result.value:.6g} puts the {result.model_name} model's "
-                   f"main power peak at {result.achieved_peak_hz:.6g} Hz "
-                   f"(was {result.initial_value:.6g})" + _other_solutions_text(result))
+    line = (f"{result.parameter} = {result.value:.6g} puts the {result.model_name} model's "
+            f"main power peak at {result.achieved_peak_hz:.6g} Hz "
+            f"(was {result.initial_value:.6g})" + _other_solutions_text(result))
+    # Through ctx.finish, so the files are all-or-nothing (a full disk leaves none).
+    ctx.finish(data, [line], lambda out: _write_calibration(out, data, model_name, parameter,
+                                                             ctx.parameters, result))
 
 
 def _other_solutions_text(result) -> str:

@@ -1,0 +1,59 @@
+"""Defects a review found in the CLI: calibrate's files all-or-nothing, road's grid options
+named as typed, an unset COG distance said in words, numbers in parameter files, --resume
+without realizations refused."""
+
+from __future__ import annotations
+
+import errno
+import os
+
+import pytest
+
+import regensus.atomic
+from cli_helpers import run
+
+
+class _DiskFullAt:
+    """Stands in for ``regensus.atomic.atomic_write_bytes``: the `at`-th write fails with
+    ENOSPC (as a full disk would), the others are written."""
+
+    def __init__(self, at: int) -> None:
+        self.at, self.count, self.names = at, 0, []
+        self.real = regensus.atomic.atomic_write_bytes
+
+    def __call__(self, path, data):
+        self.count += 1
+        self.names.append(os.path.basename(path))
+        if self.count == self.at:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return self.real(path, data)
+
+
+@pytest.mark.parametrize("command", [
+    ("calibrate", "--target-peak-hz", "9"),
+    ("params",),
+    ("freq", "--model", "quarter", "--points", "501"),
+])
+def test_a_full_disk_leaves_no_file_of_the_frequency_commands(tmp_path, monkeypatch, capsys,
+                                                              command):
+    """calibrate wrote calibration.json straight into --out: a full disk at the next file
+    ended in a traceback with calibration.json left behind."""
+    out = tmp_path / "out"
+    out.mkdir()
+    disk = _DiskFullAt(2)
+    monkeypatch.setattr(regensus.atomic, "atomic_write_bytes", disk)
+    code, stdout, err = run(capsys, *command, "--out", out)
+    assert disk.count == 2
+    assert (code, stdout) == (1, "")
+    assert err == (f"regensus: error: --out = {str(out)!r}: must be writable (No space left on "
+                   f"device writing {disk.names[1]}); nothing was written\n")
+    assert os.listdir(out) == []
+
+
+def test_calibrate_writes_its_files_and_says_so(tmp_path, capsys):
+    out = tmp_path / "out"
+    code, stdout, err = run(capsys, "calibrate", "--target-peak-hz", "9", "--out", out)
+    assert (code, err) == (0, "")
+    assert stdout.splitlines()[-1] == (f"wrote calibration.json, calibration.csv and "
+                                       f"calibration.png to {out}")
+    assert {"calibration.json", "calibration.csv", "calibration.png"} <= set(os.listdir(out))
