@@ -57,3 +57,20 @@ def test_calibrate_writes_its_files_and_says_so(tmp_path, capsys):
     assert stdout.splitlines()[-1] == (f"wrote calibration.json, calibration.csv and "
                                        f"calibration.png to {out}")
     assert {"calibration.json", "calibration.csv", "calibration.png"} <= set(os.listdir(out))
+
+
+@pytest.mark.parametrize("args, n_min", [(("--n-max", "1e6"), 0.011),
+                                         (("--n-min", "0.5", "--n-max", "10.5"), 0.5)])
+def test_a_band_beyond_the_road_grid_names_n_max(capsys, args, n_min):
+    """--n-max 1e6 named spacing_m, which no option sets: the band's top is what to change."""
+    code, stdout, err = run(capsys, "road", "--model", "quarter", *args)
+    n_max = float(args[-1])
+    assert (code, stdout) == (2, "")
+    assert err == (f"regensus: error: n_max_cycles_per_m = {n_max!r}: must be > "
+                   f"n_min_cycles_per_m = {n_min:g} and <= 10 cycle/m (the road is generated on "
+                   f"a grid of spacing_m = 0.05 m, which resolves wavelengths down to "
+                   f"2 x 0.05 m = 0.1 m)\n")
+
+
+def test_the_top_of_the_band_the_grid_resolves_is_accepted(capsys):
+    assert run(capsys, "road", "--model", "quarter", "--n-max", "10")[0] == 0

@@ -129,11 +129,27 @@ class RoadSpec(_FieldsDict):
                                  f"must be < n_max_cycles_per_m = {self.n_max_cycles_per_m!r}")
         _set(self, "tracks", checks.integer("tracks", self.tracks, 1, 2))
         _set(self, "coherence", checks.one_of("coherence", self.coherence, COHERENCE_MODELS))
+        self._check_grid_resolves_band()
+
+    def _check_grid_resolves_band(self) -> None:
+        """The grid must sample the band's shortest wavelength twice: spacing <= 1 / (2 n_max).
+
+        At the default spacing (all the CLI has) the band's upper end is named, with the
+        range it may take; a spacing given in the API is named itself.
+        """
         nyquist_m = 0.5 / self.n_max_cycles_per_m
-        if self.spacing_m > nyquist_m:
+        if self.spacing_m <= nyquist_m:
+            return
+        if self.spacing_m != RoadSpec.spacing_m:
             raise checks.invalid("spacing_m", self.spacing_m,
                                  f"must be <= {nyquist_m:.4g} m (half the shortest wavelength "
                                  f"of the band, n_max_cycles_per_m = {self.n_max_cycles_per_m!r})")
+        highest = 0.5 / self.spacing_m
+        raise checks.invalid("n_max_cycles_per_m", self.n_max_cycles_per_m,
+                             f"must be > n_min_cycles_per_m = {self.n_min_cycles_per_m:g} and "
+                             f"<= {highest:g} cycle/m (the road is generated on a grid of "
+                             f"spacing_m = {self.spacing_m:g} m, which resolves wavelengths "
+                             f"down to 2 x {self.spacing_m:g} m = {2 * self.spacing_m:g} m)")
 
     def spectrum(self) -> RoadSpectrum:
         """The road's displacement PSD (class value at n0 = 0.1 cycle/m, this band).
