@@ -74,3 +74,18 @@ def test_a_band_beyond_the_road_grid_names_n_max(capsys, args, n_min):
 
 def test_the_top_of_the_band_the_grid_resolves_is_accepted(capsys):
     assert run(capsys, "road", "--model", "quarter", "--n-max", "10")[0] == 0
+
+
+@pytest.mark.parametrize("key, said", [
+    ("cog_to_front_axle_m", "the COG distance defaults to half the wheelbase, 1.6 m"),
+    ("cog_to_left_track_m", "the COG distance defaults to half the track, 0.7 m"),
+])
+def test_an_unset_cog_distance_is_said_in_words(capsys, key, said):
+    """It said "(it is None; ...)", a Python word in a user's message."""
+    code, stdout, err = run(capsys, "calibrate", "--parameter", f"vehicle.{key}",
+                            "--target-peak-hz", "9")
+    assert (code, stdout) == (2, "")
+    assert err == (f"regensus: error: parameter = 'vehicle.{key}': must have a number > 0 as "
+                   f"its value, the start of the log-scale search (it is not set: {said}; give "
+                   f"one with --set vehicle.{key}=VALUE)\n")
+    assert "None" not in err

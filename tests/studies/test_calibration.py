@@ -227,7 +227,8 @@ def test_a_target_beyond_the_bracket_but_inside_the_range_says_how_to_reach_it()
 @pytest.mark.parametrize("parameter, value, shown", [
     ("vehicle.tyre_damping_n_s_per_m", 0.0, "0.0"),
     ("harvester.loss_damping_n_s_per_m", "eq3", "'eq3'"),
-    ("vehicle.cog_to_front_axle_m", None, "None"),
+    ("vehicle.cog_to_front_axle_m", None,
+     "not set: the COG distance defaults to half the wheelbase, 1.6 m"),
 ])
 def test_a_start_value_a_log_scale_cannot_hold_is_refused_in_one_line(parameter, value, shown):
     section, key = parameter.split(".")

@@ -130,6 +130,17 @@ def main_peak_hz(model_name: str, parameters: ParameterSet, fmax_hz: float = 25.
     return main_power_peak(model, 0.0, fmax_hz, points).frequency_hz
 
 
+def _value_in_words(value, parameter: str, vehicle) -> str:
+    """A parameter's value as a message says it: an unset COG distance (None) in words."""
+    if value is not None:
+        return checks.format_value(value)
+    # Only the COG distances may be unset (VehicleParameters: None is the midpoint).
+    if parameter.endswith("cog_to_left_track_m"):
+        return f"not set: the COG distance defaults to half the track, {vehicle.left_distance_m:g} m"
+    return (f"not set: the COG distance defaults to half the wheelbase, "
+            f"{vehicle.front_distance_m:g} m")
+
+
 def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
                    parameter: str = "harvester.flywheel_inertia_kg_m2",
                    parameters: ParameterSet | None = None, span: float = 100.0,
@@ -182,8 +193,8 @@ def calibrate_peak(target_peak_hz: float, model_name: str = "quarter",
     if not isinstance(initial, (int, float)) or isinstance(initial, bool) or not initial > 0:
         raise checks.invalid("parameter", parameter,
                              f"must have a number > 0 as its value, the start of the log-scale "
-                             f"search (it is {checks.format_value(initial)}; give one with "
-                             f"--set {parameter}=VALUE)")
+                             f"search (it is {_value_in_words(initial, parameter, params.vehicle)}; give "
+                             f"one with --set {parameter}=VALUE)")
     search = _PeakSearch(model_name, parameter, params, float(target_peak_hz),
                          max(tolerance_hz, ACCEPT_HZ))
     low, high = search.bracket(float(initial), span)
