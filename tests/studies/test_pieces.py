@@ -91,3 +91,22 @@ def test_interrupted_text(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         run_realizations(Interrupting(at=1), 1, 5, workers=1, store=empty)
     assert empty.interrupted_text() == "" and not (tmp_path / "e").exists()
+
+
+def test_pieces_of_an_earlier_format_or_another_shape_are_refused(tmp_path):
+    identity = {"seed": 5, "what": "test"}
+    store = RealizationStore(tmp_path / "p", identity)
+    with pytest.raises(KeyboardInterrupt):
+        run_realizations(Interrupting(at=3), 5, 6, workers=1, store=store)
+    # a result of another shape (a version that measured more per realization)
+    longer = RealizationStore(tmp_path / "p", identity)
+    with pytest.raises(InputError, match=r"must hold the pieces of this same run \(they hold "
+                                         r"3 numbers per realization, this run 4\)"):
+        run_realizations(lambda seq: np.zeros(4), 5, 6, workers=1, store=longer)
+    # a manifest of the first format (before the figures of merit joined the powers)
+    manifest = tmp_path / "p" / "manifest.json"
+    data = json.loads(manifest.read_text())
+    manifest.write_text(json.dumps({**data, "format": "regensus realization pieces 1"}))
+    with pytest.raises(InputError, match="an earlier format, which this version cannot "
+                                         "continue: remove the directory"):
+        RealizationStore(tmp_path / "p", identity).prepare()

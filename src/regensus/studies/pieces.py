@@ -36,8 +36,9 @@ from regensus.errors import OutputError
 __all__ = ["PIECES_FORMAT", "RealizationStore", "RunPieces", "active_store", "first_difference",
            "identity_sha256", "realization_store"]
 
-#: ``format`` of a store's manifest.
-PIECES_FORMAT = "regensus realization pieces 1"
+#: ``format`` of a store's manifest. 2: a realization's result holds its figures of merit
+#: beside its powers, so pieces of format 1 cannot be continued.
+PIECES_FORMAT = "regensus realization pieces 2"
 _MANIFEST = "manifest.json"
 
 _ACTIVE: list = []
@@ -78,6 +79,7 @@ class RunPieces:
         self.n = n
         self.saved = 0
         self.manifest = {}
+        self.shape = None  # of the pieces loaded: every piece of a run has one shape
 
     def load(self) -> dict:
         """The realizations saved so far, by index (an unreadable piece is left out).
@@ -96,6 +98,11 @@ class RunPieces:
                     found[r] = np.load(path, allow_pickle=False)
             except (ValueError, OSError):
                 continue  # written atomically, so only a foreign file is unreadable
+        shapes = {value.shape for value in found.values()}
+        if len(shapes) > 1:
+            raise checks.invalid(self.store.name, self.store.directory, "must hold the pieces "
+                                 f"of one run (they have {len(shapes)} different shapes)")
+        self.shape = shapes.pop() if shapes else None
         self.saved = len(found)
         return found
 
@@ -113,6 +120,10 @@ class RunPieces:
         if array.dtype.kind not in "biuf":
             raise checks.invalid("realization result", type(value).__name__,
                                  "must be numbers to be saved as a piece")
+        if self.shape is not None and array.shape != self.shape:
+            raise checks.invalid(self.store.name, self.store.directory, "must hold the pieces "
+                                 f"of this same run (they hold {int(np.prod(self.shape))} numbers "
+                                 f"per realization, this run {array.size})")
         buffer = io.BytesIO()
         np.save(buffer, array, allow_pickle=False)
         self.store.write(self.directory / f"r{r:06d}.npy", buffer.getvalue())
@@ -180,8 +191,12 @@ class RealizationStore:
             except (OSError, ValueError):
                 saved = None
             if not isinstance(saved, dict) or saved.get("format") != PIECES_FORMAT:
-                raise checks.invalid(self.name, directory, "must hold pieces of a regensus "
-                                     "run (its manifest.json is not one)")
+                what = ("they are of an earlier format, which this version cannot continue: "
+                        "remove the directory" if isinstance(saved, dict)
+                        and str(saved.get("format", "")).startswith("regensus realization pieces")
+                        else "its manifest.json is not one")
+                raise checks.invalid(self.name, directory, f"must hold pieces of a regensus "
+                                     f"run ({what})")
             if saved.get("sha256") != self.sha256:
                 diff = first_difference(saved.get("identity"), self._identity)
                 raise checks.invalid(self.name, directory, "must hold the pieces of this same "
