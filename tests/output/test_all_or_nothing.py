@@ -106,3 +106,13 @@ def test_a_failed_rename_takes_back_the_files_already_moved(tmp_path, monkeypatc
     assert err.startswith(f"regensus: error: --out = {str(out)!r}: must be writable "
                           f"(Permission denied writing ")
     assert {name: (out / name).read_bytes() for name in os.listdir(out)} == before
+
+
+@pytest.mark.parametrize("command", [("road", "--model", "quarter"), ("figure", "9"),
+                                     ("freq", "--model", "quarter", "--points", "51")])
+def test_a_failed_write_leaves_no_directory_it_made_either(tmp_path, monkeypatch, capsys, command):
+    out = tmp_path / "new" / "out"  # neither exists before the run
+    monkeypatch.setattr(regensus.atomic, "atomic_write_bytes", _DiskFullAt(1))
+    code, _, err = run(capsys, *command, "--out", out)
+    assert code == 1 and "nothing was written" in err
+    assert list(tmp_path.iterdir()) == []  # not even the directories made for --out

@@ -171,6 +171,26 @@ def _bad_out(out: Path, rule: str) -> InputError:
     return checks.invalid("--out", out, rule)  # a path is shown in full
 
 
+# Output directory -> the outermost directory prepare_output_dir made for it, so that a run
+# that then writes nothing (a failed write, Ctrl-C) leaves no empty directory behind either.
+_CREATED: dict[Path, Path] = {}
+
+
+def _remove_if_made_and_empty(out: Path) -> None:
+    made = _CREATED.pop(out.absolute(), None)
+    if made is None:
+        return
+    here = out.absolute()
+    while True:
+        try:
+            here.rmdir()  # only an empty one: the pieces of an interrupted run stay
+        except OSError:
+            return
+        if here == made:
+            return
+        here = here.parent
+
+
 def prepare_output_dir(path: str | Path) -> Path:
     """Create `path` if needed and check that files can be written there.
 
@@ -189,6 +209,11 @@ def prepare_output_dir(path: str | Path) -> Path:
         If `path` is an existing file, cannot be created, or is not writable.
     """
     out = check_output_dir(path)
+    missing = out
+    while not missing.parent.exists() and missing.parent != missing:
+        missing = missing.parent
+    if not out.exists():
+        _CREATED[out.absolute()] = missing.absolute()
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -389,14 +414,21 @@ def staged_output(out: str | Path, name: str = "--out"):
     try:
         stage = Path(tempfile.mkdtemp(prefix=STAGING_PREFIX, dir=target))
     except OSError as exc:
+        _remove_if_made_and_empty(target)
         raise _not_written(name, target, exc) from None
+    done = False
     try:
         yield stage
         _promote(stage, target)
+        done = True
     except OSError as exc:
         raise _not_written(name, target, exc) from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+        if done:
+            _CREATED.pop(target.absolute(), None)
+        else:  # nothing of the run was written: nor is a directory made for it left
+            _remove_if_made_and_empty(target)
 
 
 def _not_written(name: str, target: Path, exc: OSError) -> OutputError:
