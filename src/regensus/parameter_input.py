@@ -390,10 +390,15 @@ class ParameterChanges:
             if not isinstance(values, Mapping):
                 raise checks.invalid(f"{where}{section}", values,
                                      "must be a table of key = value pairs", DataFileError)
-            try:
-                coerced = self.classes[section].coerce_values(values)
-            except ParameterError as exc:
-                raise ParameterError(f"{where}{exc}") from None
+            cls = self.classes[section]
+            coerced = {}
+            for key, value in values.items():  # in the file's order: the first bad one named
+                try:
+                    if key in cls.keys():
+                        _check_typed(cls, key, value, where)
+                    coerced.update(cls.coerce_values({key: value}))
+                except ParameterError as exc:
+                    raise ParameterError(f"{where}{exc}") from None
             self.values[section].update({k: (v, where) for k, v in coerced.items()})
 
     def add_assignment(self, section: str, key: str, value: str) -> None:
@@ -449,6 +454,22 @@ class ParameterChanges:
             except ParameterError as exc:
                 raise ParameterError(f"{_source_of(str(exc), section, changed)}{exc}") from None
         return result
+
+
+def _check_typed(cls: type[ParameterSection], key: str, value: Any, where: str) -> None:
+    """A file's (or mapping's) number is a number: only a keyword may be text there. Text
+    that reads as a number is for ``--set``, which is text by nature; in a TOML file
+    ``body_mass_kg = "1200"`` is a string, most likely a slip, so it is refused."""
+    if not isinstance(value, str):
+        return
+    keywords = cls._KEYWORDS.get(key, ())
+    if value.strip().lower() in keywords:
+        return
+    rule = "must be a number (a TOML number, without quotes)" if where else \
+        "must be a number, not text"
+    if keywords:
+        rule += " or " + " or ".join(repr(w) for w in keywords)
+    raise checks.invalid(f"{cls.SECTION}.{key}", value, rule, ParameterError)
 
 
 def _source_of(message: str, section: str, changed: Mapping[str, tuple[Any, str]]) -> str:

@@ -10,7 +10,7 @@ import os
 import pytest
 
 import regensus.atomic
-from cli_helpers import run
+from cli_helpers import run, run_json
 
 
 class _DiskFullAt:
@@ -89,3 +89,35 @@ def test_an_unset_cog_distance_is_said_in_words(capsys, key, said):
                    f"its value, the start of the log-scale search (it is not set: {said}; give "
                    f"one with --set vehicle.{key}=VALUE)\n")
     assert "None" not in err
+
+
+@pytest.mark.parametrize("line, message", [
+    ('body_mass_kg = "1200"', "vehicle.body_mass_kg = '1200': must be a number (a TOML "
+                              "number, without quotes)"),
+    ('body_mass_kg = "heavy"', "vehicle.body_mass_kg = 'heavy': must be a number (a TOML "
+                               "number, without quotes)"),
+])
+def test_a_quoted_number_in_a_vehicle_file_is_refused(tmp_path, capsys, line, message):
+    """body_mass_kg = "1200" (a TOML string) was read as 1200."""
+    path = tmp_path / "v.toml"
+    path.write_text(f"[vehicle]\n{line}\n")
+    code, stdout, err = run(capsys, "params", "--vehicle", path)
+    assert (code, stdout) == (2, "")
+    assert err == f"regensus: error: vehicle file {path}, {message}\n"
+
+
+def test_only_the_keyword_is_text_in_a_harvester_file(tmp_path, capsys):
+    quoted, keyword = tmp_path / "h.toml", tmp_path / "eq3.toml"
+    quoted.write_text('[harvester]\nloss_damping_n_s_per_m = "5"\n')
+    keyword.write_text('[harvester]\nloss_damping_n_s_per_m = "eq3"\n')
+    code, _, err = run(capsys, "params", "--harvester", quoted)
+    assert (code, err) == (2, f"regensus: error: harvester file {quoted}, "
+                              f"harvester.loss_damping_n_s_per_m = '5': must be a number (a "
+                              f"TOML number, without quotes) or 'eq3'\n")
+    data = run_json(capsys, "params", "--harvester", keyword)
+    assert data["harvester"]["loss_damping_n_s_per_m"] == "eq3"
+
+
+def test_a_set_value_is_text_read_as_a_number(capsys):
+    data = run_json(capsys, "params", "--set", "vehicle.body_mass_kg=1300")
+    assert data["vehicle"]["body_mass_kg"] == 1300.0
