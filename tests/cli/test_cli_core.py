@@ -358,6 +358,9 @@ def test_set_is_applied_as_a_whole_whatever_the_order(capsys):
      {"speeds_m_per_s": [0.1, 0.2, 0.3], "amplitude_m": 0.03, "wavelength_m": 0.7}),
     (("road", "--model", "quarter", "--speed", "0.1"), {"speed_m_per_s": 0.1}),
     (("road", "--model", "quarter", "--speed", "-0.0"), {"speed_m_per_s": 0.0}),
+    # the averaging time is a whole number of steps: 5100 x 1 ms, not 5.1000000000000005 s
+    (("road", "--model", "quarter", "--realizations", "2", "--duration", "5.1", "--quiet"),
+     {"duration_s": 5.1}),
 ])
 def test_json_echoes_inputs_as_given(capsys, args, echoed):
     """Inputs come back as typed (the shortest decimal that round-trips), never with float

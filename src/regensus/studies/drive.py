@@ -249,13 +249,18 @@ def prepare_drive(drive: DriveSpec, road: RoadSpec,
     if shorter:
         fits.append(f"at step_s = {step:g} a duration_s <= {three_digits(longest_s, False):.3g} s")
     fits = ", or ".join(fits) + " fits"
-    n_total = check_sample_count(n_settle + math.ceil(drive.duration_s / step) + 1,
+    # A whole number of steps at least the duration (1e-9: 5.1 / 0.001 is 5099.999999999999).
+    n_average = math.ceil(drive.duration_s / step - 1e-9)
+    n_total = check_sample_count(n_settle + n_average + 1,
                                  f"duration_s = {drive.duration_s:g} at step_s = {step:g}", fits)
+    averaging_s = n_average * step
+    if math.isclose(averaging_s, drive.duration_s, rel_tol=1e-9):
+        averaging_s = drive.duration_s  # the duration as given, not 5.1000000000000005
     time_s = step * np.arange(n_total)
     return PreparedDrive(name=f"{v:g} m/s", spec=drive, speed=v, step_s=step, time_s=time_s,
                          distance_m=v * time_s[-1], max_speed_m_per_s=v,
                          averaging_start_s=n_settle * step,
-                         averaging_s=float((n_total - 1 - n_settle) * step), transient_s=settle,
+                         averaging_s=float(averaging_s), transient_s=settle,
                          stop_windows_s=(), cycle=None)
 
 
