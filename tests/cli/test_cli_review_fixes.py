@@ -121,3 +121,13 @@ def test_only_the_keyword_is_text_in_a_harvester_file(tmp_path, capsys):
 def test_a_set_value_is_text_read_as_a_number(capsys):
     data = run_json(capsys, "params", "--set", "vehicle.body_mass_kg=1300")
     assert data["vehicle"]["body_mass_kg"] == 1300.0
+
+
+def test_resume_without_realizations_is_refused(tmp_path, monkeypatch, capsys):
+    """road --resume DIR (realizations 0) ran the expected value and ignored DIR."""
+    monkeypatch.chdir(tmp_path)
+    code, stdout, err = run(capsys, "road", "--model", "quarter", "--resume", "pieces")
+    assert (code, stdout) == (2, "")
+    assert err == ("regensus: error: --resume = 'pieces': must be given with "
+                   "--realizations >= 2 (nothing is simulated without)\n")
+    assert os.listdir(tmp_path) == []

@@ -7,6 +7,8 @@ Each command turns its options into study specifications
 
 from __future__ import annotations
 
+import functools
+
 import click
 
 from regensus import checks
@@ -22,6 +24,17 @@ def _road_spec(road_class, tracks, n_min, n_max):
     from regensus.studies.specs import RoadSpec
 
     return RoadSpec(road_class, tracks=tracks, **band(n_min, n_max))
+
+
+def _resume_needs_realizations(func):
+    """Refuse ``--resume`` without realizations: it would be silently ignored."""
+    @functools.wraps(func)
+    def wrapper(ctx, *args, **kwargs):
+        if kwargs.get("resume") is not None and kwargs.get("realizations") == 0:
+            raise checks.invalid("--resume", kwargs["resume"], "must be given with "
+                                 "--realizations >= 2 (nothing is simulated without)")
+        return func(ctx, *args, **kwargs)
+    return wrapper
 
 
 @click.command()
@@ -41,6 +54,7 @@ def _road_spec(road_class, tracks, n_min, n_max):
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @seat_option
 @common_options
+@_resume_needs_realizations  # before resume_option prepares the directory
 @resume_option
 def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
          confidence, step_s, quiet, seat):
