@@ -14,6 +14,8 @@ when a command writes a plot, so ``regensus --help`` starts quickly.
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 
 import click
@@ -23,7 +25,12 @@ from regensus.cli.common import RunInterrupted, remember_argv
 from regensus.cli.usage import Group, usage_line
 from regensus.errors import RegensusError
 
-__all__ = ["cli", "main"]
+__all__ = ["INTERRUPTED_STATUS", "TERMINATED_STATUS", "cli", "main"]
+
+#: Exit status of a run stopped by Ctrl-C (SIGINT): 128 + 2, as a shell reports it.
+INTERRUPTED_STATUS = 130
+#: Exit status of a run stopped by SIGTERM (``kill PID``): 128 + 15.
+TERMINATED_STATUS = 128 + int(signal.SIGTERM)
 
 
 @click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
@@ -36,6 +43,44 @@ def cli():
 for _command in (frequency.params, frequency.freq, frequency.calibrate, sine.sine, roads.road,
                  roads.cycle, figures.figure, figures.reproduce, rerun.rerun):
     cli.add_command(_command)
+
+
+class _TerminateAsInterrupt:
+    """While entered, SIGTERM stops the run as Ctrl-C does: the handler raises
+    KeyboardInterrupt, so workers are stopped, pieces kept and one line printed. The
+    previous handler is restored on exit (main may be called in-process, by tests)."""
+
+    def __init__(self) -> None:
+        self.pid = os.getpid()
+        self.received = False
+        self.previous = None
+        self.installed = False
+
+    def __enter__(self) -> "_TerminateAsInterrupt":
+        try:
+            self.previous = signal.getsignal(signal.SIGTERM)
+            if self.previous is not signal.SIG_IGN:  # ignored by whoever started us: so be it
+                signal.signal(signal.SIGTERM, self._handle)
+                self.installed = True
+        except ValueError:  # not the main thread: signals cannot be handled here
+            pass
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.installed:
+            # None: a handler not set from Python; the default is the best restoration.
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if self.previous is None
+                          else self.previous)
+
+    def _handle(self, signum, frame) -> None:
+        if os.getpid() != self.pid:
+            # A forked worker inherits this handler; the parent stops its workers with
+            # SIGTERM, and a worker must then simply die, as by default.
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            os.kill(os.getpid(), signal.SIGTERM)
+            return
+        self.received = True
+        raise KeyboardInterrupt
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -52,9 +97,22 @@ def main(argv: list[str] | None = None) -> int:
         The exit status: 0 on success; 2 for every refusal of the request (an unknown
         command or option, a bad option value, parameter or file, a request too large); 1
         for a run that failed after it started (a file it could not write, out of memory);
-        130 when interrupted.
+        130 when interrupted (Ctrl-C), 143 when stopped by SIGTERM (the same clean stop).
     """
     remember_argv(sys.argv[1:] if argv is None else argv)  # for the files' provenance
+    with _TerminateAsInterrupt() as termination:
+        try:
+            status = _run(argv)
+        except KeyboardInterrupt:  # a signal just outside the command's own handling
+            click.echo("regensus: interrupted", err=True)
+            status = INTERRUPTED_STATUS
+    if termination.received and status == INTERRUPTED_STATUS:
+        return TERMINATED_STATUS
+    return status
+
+
+def _run(argv: list[str] | None) -> int:
+    """Run the command line `argv`; its exit status (see :func:`main`)."""
     try:
         result = cli.main(args=argv, prog_name="regensus", standalone_mode=False)
     except click.exceptions.NoArgsIsHelpError as exc:
@@ -67,15 +125,15 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except click.exceptions.Abort:
         click.echo("regensus: interrupted", err=True)
-        return 130
+        return INTERRUPTED_STATUS
     except KeyboardInterrupt:
         click.echo("regensus: interrupted", err=True)
-        return 130
+        return INTERRUPTED_STATUS
     except RunInterrupted as exc:  # a resumable run: what was saved, how to continue
         if sys.stderr.isatty():
             click.echo(err=True)  # off the line of the progress bar and the ^C
         click.echo(f"regensus: interrupted{': ' + str(exc) if str(exc) else ''}", err=True)
-        return 130
+        return INTERRUPTED_STATUS
     except RegensusError as exc:
         click.echo(f"regensus: error: {exc}", err=True)
         # A RegensusError that is also an OSError is a write that failed once the run was
