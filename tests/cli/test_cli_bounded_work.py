@@ -69,13 +69,25 @@ MANY_SPEEDS = ",".join(f"{v:.2f}" for v in [1.0 + 0.01 * k for k in range(2900)]
     (["cycle", "--realizations", "2", "--step", "1e-5"],
      r"cycle 'NEDC' at step_s = 1e-05, samples = \d+: must be at most 3e\+07 .*"),
     (["sine", "--speeds", "1,150", "--wavelength", "0.01"],
-     r"sine road at 150 m/s, wavelength 0.01 m, samples = \d+: must be at most 3e\+07 .*"),
+     r"--speeds = 150.0: must be <= [\d.]+ m/s at --wavelength 0.01 for the time method "
+     r"\(its run would be [\d,]+ time samples, at most 30,000,000 fit; --wavelength >= [\d.]+ "
+     r"fits at 150 m/s\), or --method frequency \(exact, simulates nothing\)"),
     (["sine", "--speeds", MANY_SPEEDS, "--wavelength", "0.01"],
-     r"speeds_m_per_s = .*: must need at most 2e10 simulated samples and 4 GiB of memory with "
-     r"method='time' \(these 8700 model-speed cases are .*\): the first \d+ speed\(s\) fit, or "
-     r"method='frequency' gives the exact steady state without simulating"),
+     r"--speeds = \[1.0, 1.01, 1.02, ..., 29.99\] \(2900 speeds\): must need at most 2e10 "
+     r"simulated samples and 4 GiB of memory for the time method \(these 8700 model-speed "
+     r"cases are .*\): the first \d+ speeds \[1.0, 1.01, 1.02, ..., [\d.]+\] \(\d+ speeds\) "
+     r"fit; or --method frequency \(exact, simulates nothing\)"),
+    (["sine", "--speeds", "1e-300"],
+     r"--speeds = 1e-300: must be >= [\d.]+ m/s at --wavelength 1 for the time method \(its "
+     r"run would be 2e\+304 time samples, at most 30,000,000 fit\), or --method frequency "
+     r"\(exact, simulates nothing\)"),
+    (["sine", "--speeds", "60,60.5", "--wavelength", "0.01"],
+     r"--speeds = \[60.0, 60.5\]: must need .* not even the first speed fits: --speeds <= "
+     r"[\d.]+ m/s fit at --wavelength 0.01, or --wavelength >= [\d.]+ fits at 60 m/s; or "
+     r"--method frequency \(exact, simulates nothing\)"),
 ], ids=["road-realizations", "cycle-realizations", "figure-17", "reproduce", "road-duration",
-        "road-step", "road-memory", "road-band", "cycle-step", "sine-case", "sine-speeds"])
+        "road-step", "road-memory", "road-band", "cycle-step", "sine-case", "sine-speeds", "sine-crawl",
+        "sine-memory"])
 def test_a_request_beyond_the_limits_is_one_line_before_any_work(tmp_path, capsys, no_work,
                                                                  args, rule):
     out = tmp_path / "out"

@@ -164,14 +164,27 @@ def test_time_method_with_another_wavelength_agrees_with_frequency():
         f["half"].total_power_w[0] * np.sinc(1.0 / n) ** 4, rel=1e-6)
 
 
-@pytest.mark.parametrize("method", ["time", "frequency"])
-def test_progress_is_done_and_total_over_the_cases(method):
+def test_progress_is_done_and_total_over_the_cases():
     # The same meaning as in the road and cycle studies: progress(done, total), once with 0
-    # before the first case, then after each (model, speed) case.
+    # before the first case, then after each (model, speed) case; the frequency method
+    # counts cases.
     calls = []
-    sine_speed_study(("quarter", "half"), (5.0, 10.0), method=method,
+    sine_speed_study(("quarter", "half"), (5.0, 10.0), method="frequency",
                      progress=lambda done, total: calls.append((done, total)))
     assert calls == [(0, 4), (1, 4), (2, 4), (3, 4), (4, 4)]
+
+
+def test_time_method_progress_counts_the_samples_of_each_case():
+    # Counted in samples, so the ETA follows the work: at 10 m/s on a 1 m road the step is
+    # half the 1 ms of 5 m/s, so a case of 10 m/s is the larger step of the count.
+    calls = []
+    sine_speed_study(("quarter", "half"), (5.0, 10.0), method="time",
+                     progress=lambda done, total: calls.append((done, total)))
+    total = calls[0][1]
+    assert calls[0] == (0, total) and calls[-1] == (total, total) and len(calls) == 5
+    assert {t for _, t in calls} == {total}
+    steps = np.diff([d for d, _ in calls])
+    assert steps[1] > steps[0] and steps[3] > steps[2]
 
 
 def test_one_model_name_is_one_model():

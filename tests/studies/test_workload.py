@@ -104,7 +104,10 @@ def test_cycle_estimate_counts_every_cycle_and_model(simulated):
 
 def test_sine_estimate_counts_the_samples_simulated(simulated):
     speeds, names = [3.0, 17.0], ("quarter", "half")
-    sine_speed_study(names, speeds, wavelength_m=2.0)
+    calls = []
+    sine_speed_study(names, speeds, wavelength_m=2.0, progress=lambda d, t: calls.append(d))
+    # The progress counts the samples simulated, case by case.
+    assert np.diff(calls).tolist() == simulated["samples"]
     models = build_models(names, PARAMS)
     work = sine_time_work(models, SineRoad(0.03, 2.0), speeds,
                           [transient_time_s(m, 1e-6) for m in models])
@@ -247,9 +250,11 @@ def test_sine_names_the_first_speeds_that_fit(monkeypatch):
     models = build_models(("quarter", "full"), PARAMS)
     road, settle = SineRoad(0.03, 1.0), [transient_time_s(m, 1e-6) for m in models]
     message = refusal(lambda: sine_speed_study(("quarter", "full"), speeds))
-    assert message.startswith("speeds_m_per_s = <list of shape (7,)>: must need at most 500,000 "
-                              "simulated samples")
+    assert message.startswith("speeds_m_per_s = [1.0, 5.0, 10.0, ..., 30.0] (7 speeds): must "
+                              "need at most 500,000 simulated samples")
     first = int(number_after(r"the first (\d+) speed", message))
+    # The speeds that fit are named as well as counted.
+    assert f"{first} speeds {speeds[:first]} fit" in message or first == 1
     assert sine_time_work(models, road, speeds[:first], settle).fits
     refusal(lambda: sine_time_work(models, road, speeds[:first + 1], settle))
     # The frequency method simulates nothing: the same speeds run.
@@ -259,7 +264,52 @@ def test_sine_names_the_first_speeds_that_fit(monkeypatch):
 def test_sine_refuses_a_case_too_long_before_simulating_any(monkeypatch):
     monkeypatch.setattr(TimeDomainSimulator, "run", lambda *a, **k: pytest.fail("simulated"))
     message = refusal(lambda: sine_speed_study("quarter", [1.0, 150.0], wavelength_m=0.01))
-    assert message.startswith("sine road at 150 m/s, wavelength 0.01 m, samples = ")
+    assert message.startswith("speeds_m_per_s[1] = 150.0: must be <= ")
+
+
+@pytest.mark.parametrize("speed,wavelength", [(1e-5, 1.0), (150.0, 0.01), (3e-5, 0.5)],
+                         ids=["too-slow", "too-fast", "too-slow-short-road"])
+def test_sine_case_too_long_names_a_speed_and_a_wavelength_that_fit(speed, wavelength):
+    """The bounds a refusal names run (a count of 300 digits: tests/cli)."""
+    models = build_models(("full",), PARAMS)
+    settle = [transient_time_s(m, 1e-6) for m in models]
+    message = refusal(lambda: sine_time_work(models, SineRoad(0.03, wavelength), [speed],
+                                             settle))
+    slow = speed < 1.0
+    match = re.fullmatch(
+        rf"speeds_m_per_s\[0\] = {speed!r}: must be {'>=' if slow else '<='} (\S+) m/s at "
+        rf"wavelength_m = {wavelength:g} for the time method \(its run would be (\S+) time "
+        rf"samples, at most 30,000,000 fit; wavelength_m {'<=' if slow else '>='} (\S+) fits "
+        rf"at {speed:g} m/s\), or method = 'frequency' \(exact, simulates nothing\)", message)
+    assert match, message
+    bound, longest = float(match.group(1)), float(match.group(3))
+    sine_time_work(models, SineRoad(0.03, wavelength), [bound], settle)
+    sine_time_work(models, SineRoad(0.03, longest), [speed], settle)
+
+
+def test_sine_study_where_no_speed_fits_names_what_would():
+    # At 60 m/s on a 1 cm road a full-model run needs more memory than the limit.
+    models = build_models(("quarter", "full"), PARAMS)
+    settle = [transient_time_s(m, 1e-6) for m in models]
+    speeds = [60.0, 60.5]
+    message = refusal(lambda: sine_time_work(models, SineRoad(0.03, 0.01), speeds, settle))
+    match = re.fullmatch(
+        r"speeds_m_per_s = \[60.0, 60.5\]: must need at most 2e10 simulated samples and 4 GiB "
+        r"of memory for the time method \(these 4 model-speed cases .*\): not even the first "
+        r"speed fits: speeds_m_per_s <= (\S+) m/s fit at wavelength_m = 0.01, or wavelength_m "
+        r">= (\S+) fits at 60 m/s; or method = 'frequency' \(exact, simulates nothing\)",
+        message)
+    assert match, message
+    fastest, shortest = float(match.group(1)), float(match.group(2))
+    assert sine_time_work(models, SineRoad(0.03, 0.01), [fastest], settle).fits
+    assert sine_time_work(models, SineRoad(0.03, shortest), [60.0], settle).fits
+    refusal(lambda: sine_time_work(models, SineRoad(0.03, 0.01), [fastest * 1.05], settle))
+
+
+def test_speeds_text_shows_a_long_list_by_its_ends_and_count():
+    assert workload.speeds_text([60.0, 60.5]) == "[60.0, 60.5]"
+    many = [1.0 + 0.01 * k for k in range(2900)]
+    assert workload.speeds_text(np.round(many, 2)) == "[1.0, 1.01, 1.02, ..., 29.99] (2900 speeds)"
 
 
 def test_sine_speeds_are_bounded():

@@ -3,14 +3,18 @@ constant speeds by exact time simulation or by the steady-state frequency respon
 
 from __future__ import annotations
 
+import re
+
 import click
 
 from regensus import checks
-from regensus.cli.common import MODEL_OPTION, DeferredHelpOption, common_options, models
+from regensus.cli.common import (MODEL_OPTION, DeferredHelpOption, RunInterrupted,
+                                 common_options, models)
+from regensus.errors import InputError
 from regensus.cli.merit import (merit_columns, merit_json, merit_line, parse_seat, seat_option,
                                 stack_groups)
 
-__all__ = ["sine"]
+__all__ = ["cli_message", "sine"]
 
 
 def _paper_speeds() -> str:
@@ -32,6 +36,38 @@ def _speeds(text: str) -> list[float]:
     return values
 
 
+# The study's parameter names as the command's options, in its refusals of the time
+# method's work, whose advice is in options to change (the other refusals name the
+# parameter, as every command's do).
+_CLI_NAMES = ((re.compile(r"^speeds_m_per_s(\[\d+\])? = "), "--speeds = "),
+              (re.compile(r"\bwavelength_m = "), "--wavelength "),
+              (re.compile(r"\bwavelength_m\b"), "--wavelength"),
+              (re.compile(r"\bspeeds_m_per_s\b"), "--speeds"),
+              (re.compile(r"\bmethod = '(\w+)'"), r"--method \1"))
+
+
+def cli_message(message: str) -> str:
+    """A refusal of the time method's work in the command's terms: ``speeds_m_per_s[0] =
+    1e-05: must be >= 0.00091 m/s at wavelength_m = 1 for the time method ...`` as
+    ``--speeds = 1e-05: must be >= 0.00091 m/s at --wavelength 1 for the time method ...``;
+    any other message as it is.
+
+    Parameters
+    ----------
+    message : str
+        The study's message.
+
+    Returns
+    -------
+    str
+    """
+    if "for the time method" not in message:
+        return message
+    for pattern, replacement in _CLI_NAMES:
+        message = pattern.sub(replacement, message)
+    return message
+
+
 @click.command()
 @click.option("--model", "model_name", type=MODEL_OPTION, default="all", show_default=True,
               help="Model; 'all' runs each.")
@@ -44,9 +80,10 @@ def _speeds(text: str) -> list[float]:
 @click.option("--method", type=click.Choice(("time", "frequency")), default="time",
               show_default=True, help="Exact time simulation, or the steady-state "
               "frequency response.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
 @seat_option
 @common_options
-def sine(ctx, model_name, speeds, amplitude, wavelength, method, seat):
+def sine(ctx, model_name, speeds, amplitude, wavelength, method, quiet, seat):
     """Total averaged harvested power against speed on a sine road (Figs 9, 10).
 
     \f
@@ -64,6 +101,8 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method, seat):
         Sine road wavelength [m]; default 1.
     method : {"time", "frequency"}
         Exact time simulation or the steady-state frequency response; default ``"time"``.
+    quiet : bool
+        No progress bar.
     seat : str or None
         ``X,Y``: a seat forward and left of the COG [m] for its weighted acceleration.
     """
@@ -72,8 +111,22 @@ def sine(ctx, model_name, speeds, amplitude, wavelength, method, seat):
 
     names = models(model_name)
     seat_m = parse_seat(seat, ctx.parameters)
-    study = sine_speed_study(names, _speeds(speeds), amplitude, wavelength, method,
-                             ctx.parameters, seat_m=seat_m)
+    label = "time samples simulated" if method == "time" else "model-speed cases"
+    bar = ctx.progress_bar(1, label, quiet)
+    try:
+        study = sine_speed_study(names, _speeds(speeds), amplitude, wavelength, method,
+                                 ctx.parameters, progress=bar.update, seat_m=seat_m)
+    except InputError as exc:
+        if cli_message(str(exc)) == str(exc):
+            raise
+        raise InputError(cli_message(str(exc))) from None
+    except KeyboardInterrupt:
+        # click's own handling of Ctrl-C writes a blank line first (to end a terminal's
+        # ``^C``), which a log would keep; the message is one line (a newline first on a
+        # terminal only, off the bar's line).
+        raise RunInterrupted("") from None
+    finally:
+        bar.close()
     data = {"speeds_m_per_s": study.speeds_m_per_s, "method": method,
             "amplitude_m": amplitude, "wavelength_m": wavelength}
     for name, r in study.results.items():

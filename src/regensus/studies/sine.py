@@ -35,16 +35,19 @@ from regensus import checks
 from regensus.solvers.frequency import harmonic_response
 from regensus.model.assembly import MODEL_NAMES, VEHICLE_SCALE, SuspensionModel, build_model
 from regensus.parameters import ParameterSet
-from regensus.excitation.sine_road import SineRoad
+from regensus.excitation.sine_road import SINE_WAVELENGTH_RANGE_M, SineRoad
 from regensus.excitation.speed import check_speed
-from regensus.limits import MAX_SPEEDS, check_sample_count
+from regensus.excitation.cycle_data import MAX_SPEED_M_PER_S
+from regensus.limits import MAX_SAMPLES, MAX_SPEEDS
 from regensus.model.outputs import check_body_point
 from regensus.solvers.merit import DEFAULT_MAX_STROKE_M, harmonic_merit, sine_road_merit
 from regensus.solvers.timedomain import TimeDomainSimulator
+from regensus.solvers.weighting import MAX_SAMPLES_PER_HIGH_PASS_PERIOD, weighting
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
 from regensus.studies.run_length import check_transient_tolerance, transient_time_s
 from regensus.studies.merits import simulated_merit_request
-from regensus.studies.workload import WorkEstimate, check_sine_work, sine_work
+from regensus.studies.workload import (WorkEstimate, check_sine_work, sine_work,
+                                       three_digits)
 
 __all__ = ["SineModelResult", "SineStudy", "sine_speed_study", "sine_time_work",
            "PAPER_SPEEDS_M_PER_S"]
@@ -71,7 +74,8 @@ class SineModelResult:
         Time method only: the energy account's relative imbalance per speed.
     merit : tuple of FiguresOfMerit, optional
         The figures of merit at each speed: exact (frequency method) or from the simulated
-        run (time method; None where the run cannot give them, e.g. a step above 1.25 ms);
+        run (time method; None where the run cannot give them: a step above 1.25 ms or
+        below 2.5 us);
         default empty.
     """
 
@@ -171,8 +175,10 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
         default 1e-6. The averaging needs no such bound: after the transient the
         response is periodic, and a mean over whole periods of it is exact.
     progress : callable, optional
-        ``progress(done, total)`` over the (model, speed) cases: once with 0 before the
-        first, then after each.
+        ``progress(done, total)``: once with 0 before the first (model, speed) case, then
+        after each; counted in simulated time samples with the time method (cases differ
+        by orders of magnitude, so the count tells the time left), in cases with the
+        frequency method.
     seat_m : sequence of two float, optional
         A seat ``(x, y)`` on the body, metres forward and left of the COG, for its
         Wk-weighted acceleration in the comfort figures; default none. The allowed stroke
@@ -194,17 +200,19 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
                                                                      seat_m)
     figures = _Figures(seat, params.vehicle.max_stroke_m)
     transients = {name: transient_time_s(m, transient_tolerance) for name, m in built.items()}
+    weights = [1] * (len(names) * v.size)  # progress units per case, model by model
     if method == "time":  # sized and refused beyond the limits before anything is simulated
-        sine_time_work(list(built.values()), road, speeds_m_per_s, list(transients.values()),
-                       samples_per_period, averaging_periods)
-    total = len(names) * v.size
-    cases_done = 0
+        weights = list(sine_time_work(list(built.values()), road, v, list(transients.values()),
+                                      samples_per_period, averaging_periods).run_samples)
+    total = sum(weights)
+    units = iter(weights)
+    done = 0
 
     def case_done() -> None:
-        nonlocal cases_done
-        cases_done += 1
+        nonlocal done
+        done += next(units)
         if progress is not None:
-            progress(cases_done, total)
+            progress(done, total)
 
     if progress is not None:
         progress(0, total)
@@ -285,6 +293,8 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
         inputs = wheel_inputs(model, road, speed, time_s)
         request, _ = simulated_merit_request(step, n_settle * step, figures.seat_m,
                                              figures.max_stroke_m)
+        if step < _FINEST_WK_STEP_S:  # Wk's high pass is not accurate so finely sampled
+            request = None
         run = simulators[step].run(inputs, averaging_start_s=n_settle * step, keep_series=False,
                                    merit=request)
         per_rsa[k] = [run.mean_per_rsa_power_w[c] for c in model.corner_names]
@@ -293,6 +303,11 @@ def _time_method(model: SuspensionModel, road: SineRoad, speeds: np.ndarray, set
         merit.append(run.merit)
         case_done()
     return per_rsa, imbalance, averaging, merit
+
+
+# The finest step the Wk filter of the comfort figures takes (2.5 us: a road frequency above
+# 2 kHz at 200 samples per period); finer, a speed's run has no figures of merit.
+_FINEST_WK_STEP_S = 1.0 / (MAX_SAMPLES_PER_HIGH_PASS_PERIOD * weighting("Wk").low_band_limit_hz)
 
 
 def sine_time_work(models: Sequence[SuspensionModel], road: SineRoad, speeds_m_per_s,
@@ -329,29 +344,117 @@ def sine_time_work(models: Sequence[SuspensionModel], road: SineRoad, speeds_m_p
         A case or the whole study beyond the limits.
     """
     speeds = np.atleast_1d(np.asarray(speeds_m_per_s, dtype=float))
+    corners = [m.n_corners for m in models]
+
+    def case_samples(f: float) -> list:
+        return [_case_samples(f, settle, samples_per_period, averaging_periods)
+                for settle in transients_s]
+
+    def one_speed_fits(f: float) -> bool:  # a study of this road frequency alone fits
+        n = case_samples(f)
+        return max(n) <= MAX_SAMPLES and sine_work(n, corners).fits
+
     samples = np.zeros((len(models), speeds.size), dtype=np.int64)
     for k, speed in enumerate(speeds):
-        step, n_window = _time_grid(speed / road.wavelength_m, samples_per_period,
-                                    averaging_periods)
-        for j, settle in enumerate(transients_s):
-            samples[j, k] = check_sample_count(
-                math.ceil(settle / step) + n_window + 1,
-                f"sine road at {speed:g} m/s, wavelength {road.wavelength_m:g} m")
-    corners = [m.n_corners for m in models]
+        n = case_samples(speed / road.wavelength_m)
+        if max(n) > MAX_SAMPLES:
+            raise _case_too_long(k, float(speed), road.wavelength_m, max(n), samples_per_period,
+                                 one_speed_fits)
+        samples[:, k] = n
 
     def work(first: int) -> WorkEstimate:
         return sine_work([int(n) for row in samples[:, :first] for n in row],
                          [c for c in corners for _ in range(first)])
 
     whole = work(speeds.size)
-    fitting = 0
+    fitting, hint = 0, ""
     if not whole.fits:
         low, high = 0, speeds.size  # work(low) fits, work(high) does not
         while high - low > 1:
             mid = (low + high) // 2
             low, high = (mid, high) if work(mid).fits else (low, mid)
         fitting = low
-    return check_sine_work(whole, speeds_m_per_s, fitting)
+        if not fitting:
+            rule, other = _what_fits(float(speeds[0]), road.wavelength_m, samples_per_period,
+                                     one_speed_fits)
+            hint = ", or ".join(x for x in (f"speeds_m_per_s {rule} fit at wavelength_m = "
+                                         f"{road.wavelength_m:g}" if rule else "", other) if x)
+    return check_sine_work(whole, speeds, fitting, hint)
+
+
+def _case_samples(f: float, settle_s: float, samples_per_period: int,
+                  averaging_periods: int) -> float:
+    """Time samples of one case at road frequency `f` [Hz] after a transient `settle_s`
+    [s]; infinite when the road period itself overflows (a speed near 1e-310 m/s)."""
+    if 0 < f and not math.isfinite(1.0 / f):
+        return math.inf
+    step, n_window = _time_grid(f, samples_per_period, averaging_periods)
+    return math.ceil(settle_s / step) + n_window + 1
+
+
+def _bound_frequency(fits: Callable[[float], bool], f_bad: float,
+                     samples_per_period: int) -> float | None:
+    """The road frequency nearest `f_bad` at which `fits` holds [Hz], None if none does.
+
+    The samples of a case grow both ways from where the step reaches 1 ms (a longer
+    averaging below it, a finer step above it), so the bound lies between `f_bad` and
+    that frequency; bisected on a log scale."""
+    good = 1.0 / (samples_per_period * 1e-3)
+    if not fits(good):
+        return None
+    low, high = math.log(f_bad), math.log(good)
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        low, high = (low, mid) if fits(math.exp(mid)) else (mid, high)
+    return math.exp(high)
+
+
+def _what_fits(speed: float, wavelength_m: float, samples_per_period: int,
+               fits: Callable[[float], bool]) -> tuple[str, str]:
+    """What would fit instead of `speed` at `wavelength_m`: a speed rule at this wavelength
+    (``">= 0.0013 m/s"``, empty when none is a road speed) and a wavelength bound at this
+    speed (``"wavelength_m <= 0.0077 fits at 1e-05 m/s"``), each rounded so that it fits."""
+    f = _bound_frequency(fits, speed / wavelength_m, samples_per_period)
+    if f is None:
+        return "", "no speed fits at any wavelength"
+    slow = speed / wavelength_m < f  # too slow: the averaging of 20 periods is too long
+    bound = _shown_bound(f * wavelength_m, slow, lambda v: fits(v / wavelength_m))
+    rule = (f"{'>=' if slow else '<='} {bound:.3g} m/s"
+            if bound is not None and bound <= MAX_SPEED_M_PER_S else "")
+    other = ""
+    if speed / f >= 1e-300:  # (a wavelength out of the road's range is no advice)
+        longest = _shown_bound(speed / f, not slow, lambda w: fits(speed / w))
+        low, high = SINE_WAVELENGTH_RANGE_M
+        if longest is not None and low <= longest <= high:
+            other = f"wavelength_m {'<=' if slow else '>='} {longest:.3g} fits at {speed:g} m/s"
+    return rule, other
+
+
+def _shown_bound(x: float, up: bool, fits: Callable[[float], bool]) -> float | None:
+    """`x` in three digits, moved up (or down) digit by digit until `fits` holds for the
+    value shown (the sample count is not monotone at this scale: whole periods, a whole
+    number of steps); None if 100 digits do not do."""
+    value = three_digits(x, up)
+    unit = 10.0 ** (math.floor(math.log10(value)) - 2)
+    for _ in range(100):
+        if fits(value):
+            return value
+        value = float(f"{value + (unit if up else -unit):.3g}")
+    return None
+
+
+def _case_too_long(k: int, speed: float, wavelength_m: float, n: float,
+                   samples_per_period: int, fits: Callable[[float], bool]) -> Exception:
+    """``speeds_m_per_s[k] = V: must be >= X m/s at wavelength_m = L for the time method``."""
+    shown = "over 1e308" if not math.isfinite(n) else f"{n:,}" if n < 1e16 else f"{n:.3g}"
+    rule, other = _what_fits(speed, wavelength_m, samples_per_period, fits)
+    why = (f"its run would be {shown} time samples, at most {MAX_SAMPLES:,} fit"
+           + (f"; {other}" if other else ""))
+    head = (f"must be {rule} at wavelength_m = {wavelength_m:g} for the time method ({why})"
+            if rule else f"must need at most {MAX_SAMPLES:,} time samples per run at "
+            f"wavelength_m = {wavelength_m:g} for the time method ({why})")
+    return checks.invalid(f"speeds_m_per_s[{k}]", speed,
+                          f"{head}, or method = 'frequency' (exact, simulates nothing)")
 
 
 def _time_grid(f: float, samples_per_period: int, averaging_periods: int) -> tuple[float, int]:

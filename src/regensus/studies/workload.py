@@ -32,9 +32,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
 import scipy.fft
 
 from regensus import checks
+from regensus.errors import InputError
 from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES
 
 if TYPE_CHECKING:  # drive.py imports this module
@@ -56,6 +58,7 @@ __all__ = [
     "largest_fraction",
     "road_fft_points",
     "sine_work",
+    "speeds_text",
     "three_digits",
 ]
 
@@ -507,7 +510,28 @@ def check_drive_work(work_at: Callable[[int, int], WorkEstimate], realizations: 
     raise shorter(workers if given else 1)
 
 
-def check_sine_work(work: WorkEstimate, speeds, fitting_speeds: int) -> WorkEstimate:
+def speeds_text(speeds) -> str:
+    """A list of speeds for a message: in full up to 6 (``[60.0, 60.5]``), else the first
+    three, the last and the count (``[1.0, 1.01, 1.02, ..., 29.99] (2900 speeds)``).
+
+    Parameters
+    ----------
+    speeds : array_like
+        The speeds [m/s].
+
+    Returns
+    -------
+    str
+    """
+    values = [float(x) for x in np.atleast_1d(np.asarray(speeds, dtype=float))]
+    if len(values) <= 6:
+        return f"[{', '.join(repr(x) for x in values)}]"
+    return (f"[{', '.join(repr(x) for x in values[:3])}, ..., {values[-1]!r}] "
+            f"({len(values)} speeds)")
+
+
+def check_sine_work(work: WorkEstimate, speeds, fitting_speeds: int,
+                    hint: str = "") -> WorkEstimate:
     """Refuse a sine-road time-method request beyond the work limits, saying what would fit.
 
     Parameters
@@ -518,6 +542,9 @@ def check_sine_work(work: WorkEstimate, speeds, fitting_speeds: int) -> WorkEsti
         The speeds asked for, for the message [m/s].
     fitting_speeds : int
         How many of the first speeds would fit (0 if not even one).
+    hint : str, optional
+        When none fits, what would (``"speeds_m_per_s <= 41 m/s fit at wavelength_m =
+        0.01"``); default none.
 
     Returns
     -------
@@ -527,17 +554,21 @@ def check_sine_work(work: WorkEstimate, speeds, fitting_speeds: int) -> WorkEsti
     Raises
     ------
     regensus.errors.InputError
-        ``speeds_m_per_s = ...: must ask for at most ...``.
+        ``speeds_m_per_s = [...]: must need at most ...``.
     """
     if work.fits:
         return work
-    fix = (f"the first {fitting_speeds} speed(s) fit" if fitting_speeds else
-           "a slower speed or a longer wavelength needs fewer samples")
-    raise checks.invalid(
-        "speeds_m_per_s", speeds,
+    if fitting_speeds:
+        fix = (f"the first {_plural(fitting_speeds, 'speed')} "
+               f"{speeds_text(np.asarray(speeds, dtype=float)[:fitting_speeds])} "
+               f"{'fits' if fitting_speeds == 1 else 'fit'}")
+    else:
+        fix = "not even the first speed fits" + (f": {hint}" if hint else "")
+    rule = (
         f"must need at most {_number(MAX_TOTAL_SAMPLES)} simulated samples and "
-        f"{format_bytes(MAX_MEMORY_BYTES)} of memory with method='time' (these "
+        f"{format_bytes(MAX_MEMORY_BYTES)} of memory for the time method (these "
         f"{len(work.run_samples)} model-speed cases are {_number(work.total_samples)} samples, "
         f"about {format_duration(work.wall_time_s)}, and need about "
-        f"{format_bytes(work.peak_memory_bytes)}): {fix}, or method='frequency' gives the "
-        f"exact steady state without simulating")
+        f"{format_bytes(work.peak_memory_bytes)}): {fix}; or method = 'frequency' (exact, "
+        f"simulates nothing)")
+    raise InputError(f"speeds_m_per_s = {speeds_text(speeds)}: {rule}")
