@@ -296,3 +296,14 @@ def test_cli_sine_bad_speeds(capsys, speeds):
     assert len(lines) == 1, err
     assert lines[0].startswith("regensus: error:")
     assert "Traceback" not in err
+
+
+def test_a_step_finer_than_wk_takes_leaves_only_the_figures_out():
+    # 21 m/s on a 1 cm road: 2100 Hz at 200 samples per period, a step of 2.4 us, finer than
+    # the 2.5 us of the Wk filter. The power is simulated as ever; the figures are left out
+    # (the run failed on the filter's step check after the slower speeds had been run).
+    t = sine_speed_study("quarter", (21.0,), wavelength_m=0.01, transient_tolerance=0.04)
+    f = sine_speed_study("quarter", (21.0,), wavelength_m=0.01, method="frequency")
+    assert t["quarter"].merit == (None,)
+    assert t["quarter"].total_power_w[0] == pytest.approx(f["quarter"].total_power_w[0],
+                                                          rel=1e-3)
