@@ -70,8 +70,8 @@ def test_road_expected_json(capsys):
     for name in MODELS:
         entry = data[name]
         want = expected_power(build_model(name), spectrum, 20.0)
-        assert entry["expected_total_power_w"] == pytest.approx(want.total_w, rel=1e-12)
-        assert entry["expected_per_rsa_power_w"] == pytest.approx(want.per_rsa_w, rel=1e-12)
+        assert entry["expected_total_power_w"] == pytest.approx(want.total_power_w, rel=1e-12)
+        assert entry["expected_per_rsa_power_w"] == pytest.approx(want.per_rsa_power_w, rel=1e-12)
         assert "mean_total_power_w" not in entry
     assert data["full"]["expected_total_power_w"] == pytest.approx(
         2 * data["half"]["expected_total_power_w"], rel=1e-12)
@@ -86,12 +86,12 @@ def test_road_band_and_class_options(capsys):
     narrow = run_json(capsys, "road", "--model", "quarter", "--speed", "20", "--n-min", "0.05",
                       "--n-max", "1.0")
     want = expected_power(build_model("quarter"), RoadSpectrum.from_class(
-        "C", n_min_cycles_per_m=0.05, n_max_cycles_per_m=1.0), 20.0).total_w
+        "C", n_min_cycles_per_m=0.05, n_max_cycles_per_m=1.0), 20.0).total_power_w
     assert narrow["quarter"]["expected_total_power_w"] == pytest.approx(want, rel=1e-12)
     two = run_json(capsys, "road", "--model", "full", "--tracks", "2")
     assert two["tracks"] == 2
     assert two["full"]["expected_total_power_w"] == pytest.approx(
-        expected_power(build_model("full"), RoadSpectrum.from_class("C"), 20.0, n_tracks=2).total_w,
+        expected_power(build_model("full"), RoadSpectrum.from_class("C"), 20.0, n_tracks=2).total_power_w,
         rel=1e-12)
 
 

@@ -111,9 +111,9 @@ def test_expected_power_is_the_spectrum_weighted_harmonic_power_and_at_most_the_
     harvested, road_input = _expected_from_harmonics(model, spectrum, speed)
     # The same grid and rule, computed along another path (transfer functions vs the
     # extended amplitudes of the energy forms): equal to rounding.
-    assert abs(expected.total_w / harvested - 1) < 1e-9
-    assert abs(sum(expected.per_rsa_w.values()) / expected.total_w - 1) < 1e-12
-    assert 0 < expected.total_w <= road_input * (1 + 1e-9)
+    assert abs(expected.total_power_w / harvested - 1) < 1e-9
+    assert abs(sum(expected.per_rsa_power_w.values()) / expected.total_power_w - 1) < 1e-12
+    assert 0 < expected.total_power_w <= road_input * (1 + 1e-9)
 
 
 @examples(2.5)
@@ -141,10 +141,10 @@ def test_expected_power_of_a_full_model_on_one_track_is_two_half_models(params, 
     spectrum = RoadSpectrum.from_class(letter)
     half = expected_power(build_model("half", params), spectrum, speed, points=INTEGRATION_POINTS)
     full = expected_power(build_model("full", params), spectrum, speed, points=INTEGRATION_POINTS)
-    assert abs(full.total_w / (2 * half.total_w) - 1) < 1e-9
+    assert abs(full.total_power_w / (2 * half.total_power_w) - 1) < 1e-9
     for side in ("L", "R"):
-        assert abs(full.per_rsa_w["F" + side] / half.per_rsa_w["F"] - 1) < 1e-9
-        assert abs(full.per_rsa_w["R" + side] / half.per_rsa_w["R"] - 1) < 1e-9
+        assert abs(full.per_rsa_power_w["F" + side] / half.per_rsa_power_w["F"] - 1) < 1e-9
+        assert abs(full.per_rsa_power_w["R" + side] / half.per_rsa_power_w["R"] - 1) < 1e-9
 
 
 @examples(2.5)
@@ -171,6 +171,6 @@ def test_scaling_the_road_spectrum_by_a_squared_scales_expected_power_by_a_squar
                           spectrum.n_min_cycles_per_m, spectrum.n_max_cycles_per_m)
     one = expected_power(model, spectrum, speed, points=INTEGRATION_POINTS)
     other = expected_power(model, scaled, speed, points=INTEGRATION_POINTS)
-    assert abs(other.total_w / (a ** 2 * one.total_w) - 1) < 1e-9
-    for corner, value in one.per_rsa_w.items():
-        assert abs(other.per_rsa_w[corner] / (a ** 2 * value) - 1) < 1e-9
+    assert abs(other.total_power_w / (a ** 2 * one.total_power_w) - 1) < 1e-9
+    for corner, value in one.per_rsa_power_w.items():
+        assert abs(other.per_rsa_power_w[corner] / (a ** 2 * value) - 1) < 1e-9

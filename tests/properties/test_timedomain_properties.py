@@ -204,8 +204,8 @@ def test_expected_power_equals_the_simulated_mean_over_one_road_period(params, n
                                                       averaging_start_s=settle * step)
     assert run.averaging_stop_s - run.averaging_start_s == pytest.approx(period_s, rel=1e-9)
     expected = expected_power(model, spectrum, speed)
-    assert abs(run.mean_total_power_w / expected.total_w - 1) < 1e-2
-    for corner, value in expected.per_rsa_w.items():
+    assert abs(run.mean_total_power_w / expected.total_power_w - 1) < 1e-2
+    for corner, value in expected.per_rsa_power_w.items():
         assert abs(run.mean_per_rsa_power_w[corner] / value - 1) < 1e-2, corner
 
 

@@ -136,8 +136,8 @@ def test_harvested_power_is_expected_power(models, name):
         for k in (1, 2):
             fm = expected_merit(models[name], CLASS_C, v, n_tracks=k)
             ep = expected_power(models[name], CLASS_C, v, n_tracks=k)
-            assert fm.energy_flow.harvested_w == pytest.approx(ep.total_w, rel=1e-10)
-            for c, p in ep.per_rsa_w.items():
+            assert fm.energy_flow.harvested_w == pytest.approx(ep.total_power_w, rel=1e-10)
+            for c, p in ep.per_rsa_power_w.items():
                 assert fm.energy_flow.harvested_per_rsa_w[c] == pytest.approx(p, rel=1e-10)
 
 

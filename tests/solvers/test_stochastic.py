@@ -74,7 +74,7 @@ def reference_power(model, spectrum: RoadSpectrum, v: float, coupling=None, dela
 
 
 def per_rsa(result) -> np.ndarray:
-    return np.array(list(result.per_rsa_w.values()))
+    return np.array(list(result.per_rsa_power_w.values()))
 
 
 # --------------------------------------------------------------------------------------------
@@ -85,14 +85,14 @@ def per_rsa(result) -> np.ndarray:
 @pytest.mark.parametrize("name", MODELS)
 def test_converges_with_points(models, name):
     model = models[name]
-    fine = expected_power(model, CLASS_C, 20.0, points=32001).total_w
-    errors = [abs(expected_power(model, CLASS_C, 20.0, points=p).total_w - fine) / fine
+    fine = expected_power(model, CLASS_C, 20.0, points=32001).total_power_w
+    errors = [abs(expected_power(model, CLASS_C, 20.0, points=p).total_power_w - fine) / fine
               for p in (201, 501, 1001, 2001)]
     assert all(b < a for a, b in zip(errors, errors[1:])), errors
     assert errors[0] < 1e-4
     default = expected_power(model, CLASS_C, 20.0)  # points=4001
-    assert default.total_w == pytest.approx(fine, rel=1e-10)
-    assert default.total_w == pytest.approx(sum(default.per_rsa_w.values()), rel=1e-14)
+    assert default.total_power_w == pytest.approx(fine, rel=1e-10)
+    assert default.total_power_w == pytest.approx(sum(default.per_rsa_power_w.values()), rel=1e-14)
     assert default.model_name == name and default.speed_m_per_s == 20.0
 
 
@@ -100,7 +100,7 @@ def test_converges_with_points(models, name):
 def test_quarter_matches_quadrature_over_temporal_frequency(models, v):
     q = models["quarter"]
     reference = reference_power(q, CLASS_C, v)
-    assert expected_power(q, CLASS_C, v).total_w == pytest.approx(reference[0], rel=1e-8)
+    assert expected_power(q, CLASS_C, v).total_power_w == pytest.approx(reference[0], rel=1e-8)
 
 
 def test_other_waviness_and_band_match_quadrature(models):
@@ -123,20 +123,20 @@ def test_exactly_proportional_to_gd_n0(models, name):
     for letter, value in ROAD_CLASSES.items():
         other = expected_power(model, RoadSpectrum.from_class(letter), 17.0)
         np.testing.assert_allclose(per_rsa(other), per_rsa(a) * value / ROAD_CLASSES["A"], rtol=1e-12)
-    c = expected_power(model, RoadSpectrum.from_class("C"), 17.0).total_w
-    e = expected_power(model, RoadSpectrum.from_class("E"), 17.0).total_w
-    assert c == pytest.approx(16.0 * a.total_w, rel=1e-12)
-    assert e == pytest.approx(256.0 * a.total_w, rel=1e-12)
+    c = expected_power(model, RoadSpectrum.from_class("C"), 17.0).total_power_w
+    e = expected_power(model, RoadSpectrum.from_class("E"), 17.0).total_power_w
+    assert c == pytest.approx(16.0 * a.total_power_w, rel=1e-12)
+    assert e == pytest.approx(256.0 * a.total_power_w, rel=1e-12)
 
 
 @pytest.mark.parametrize("v", [1.0, 8.0, 20.0, 33.0])
 def test_full_is_exactly_two_halves_on_one_track(models, v):
     half = expected_power(models["half"], CLASS_C, v)
     full = expected_power(models["full"], CLASS_C, v)
-    assert full.total_w == pytest.approx(2.0 * half.total_w, rel=1e-12)
+    assert full.total_power_w == pytest.approx(2.0 * half.total_power_w, rel=1e-12)
     for side in ("L", "R"):
-        assert full.per_rsa_w[f"F{side}"] == pytest.approx(half.per_rsa_w["F"], rel=1e-12)
-        assert full.per_rsa_w[f"R{side}"] == pytest.approx(half.per_rsa_w["R"], rel=1e-12)
+        assert full.per_rsa_power_w[f"F{side}"] == pytest.approx(half.per_rsa_power_w["F"], rel=1e-12)
+        assert full.per_rsa_power_w[f"R{side}"] == pytest.approx(half.per_rsa_power_w["R"], rel=1e-12)
 
 
 def test_half_without_delay_is_exactly_two_quarters(models):
@@ -144,19 +144,19 @@ def test_half_without_delay_is_exactly_two_quarters(models):
     # only heaves, and each corner is the quarter model.
     half0 = with_rear_delay(models["half"], 0.0)
     for v in (5.0, 20.0):
-        q = expected_power(models["quarter"], CLASS_C, v).total_w
+        q = expected_power(models["quarter"], CLASS_C, v).total_power_w
         h = expected_power(half0, CLASS_C, v)
-        assert h.per_rsa_w["F"] == pytest.approx(q, rel=1e-10)
-        assert h.per_rsa_w["R"] == pytest.approx(q, rel=1e-10)
+        assert h.per_rsa_power_w["F"] == pytest.approx(q, rel=1e-10)
+        assert h.per_rsa_power_w["R"] == pytest.approx(q, rel=1e-10)
 
 
 def test_zero_speed_gives_zero_and_bad_arguments_raise(models):
     for model in models.values():
         e = expected_power(model, CLASS_C, 0.0)
-        assert e.total_w == 0.0
-        assert set(e.per_rsa_w) == set(model.corner_names)
-        assert all(p == 0.0 for p in e.per_rsa_w.values())
-        assert expected_power(model, CLASS_C, 0.0, n_tracks=2).total_w == 0.0
+        assert e.total_power_w == 0.0
+        assert set(e.per_rsa_power_w) == set(model.corner_names)
+        assert all(p == 0.0 for p in e.per_rsa_power_w.values())
+        assert expected_power(model, CLASS_C, 0.0, n_tracks=2).total_power_w == 0.0
     q = models["quarter"]
     for bad in (-1.0, math.nan, math.inf):
         with pytest.raises(InputError, match=r"^speed_m_per_s = .*: must be a finite number >= 0 m/s$"):
@@ -167,14 +167,14 @@ def test_zero_speed_gives_zero_and_bad_arguments_raise(models):
     with pytest.raises(InputError, match=r"^speed_m_per_s = 1e\+300: must keep the expected power .* finite"):
         expected_power(q, CLASS_C, 1e300)
     # Power is positive and tends to zero with the speed.
-    assert 0 < expected_power(q, CLASS_C, 1e-3).total_w < 1e-6 * expected_power(q, CLASS_C, 20.0).total_w
+    assert 0 < expected_power(q, CLASS_C, 1e-3).total_power_w < 1e-6 * expected_power(q, CLASS_C, 20.0).total_power_w
 
 
 def test_vs_speed_agrees_with_expected_power(models):
     speeds = np.array([0.0, 4.0, 12.5, 30.0])
     for name in MODELS:
         got = expected_total_power_vs_speed(models[name], CLASS_C, speeds)
-        want = [expected_power(models[name], CLASS_C, v).total_w for v in speeds]
+        want = [expected_power(models[name], CLASS_C, v).total_power_w for v in speeds]
         np.testing.assert_allclose(got, want, rtol=1e-8)
         assert got[0] == 0.0
 
@@ -199,7 +199,7 @@ def test_white_velocity_road_is_linear_in_speed(models):
                            limit=20000)
     slope = re * (2 * np.pi * wide.n0_cycles_per_m) ** 2 * wide.gd_n0_m3 * integral
     for v in (1.0, 5.0, 20.0, 40.0):
-        assert expected_power(q, wide, v, points=20001).total_w / v == pytest.approx(slope, rel=1e-4)
+        assert expected_power(q, wide, v, points=20001).total_power_w / v == pytest.approx(slope, rel=1e-4)
 
 
 def test_default_band_is_roughly_linear_in_speed(models):
@@ -208,10 +208,10 @@ def test_default_band_is_roughly_linear_in_speed(models):
     1 m/s the band ends at 2.83 Hz and P / v is less than half its 20 m/s value."""
     for name in MODELS:
         model = models[name]
-        ref = expected_power(model, CLASS_C, 20.0).total_w / 20.0
+        ref = expected_power(model, CLASS_C, 20.0).total_power_w / 20.0
         for v in (10.0, 15.0, 25.0, 30.0, 40.0):
-            assert expected_power(model, CLASS_C, v).total_w / v == pytest.approx(ref, rel=0.01)
-        assert expected_power(model, CLASS_C, 1.0).total_w < 0.5 * ref
+            assert expected_power(model, CLASS_C, v).total_power_w / v == pytest.approx(ref, rel=0.01)
+        assert expected_power(model, CLASS_C, 1.0).total_power_w < 0.5 * ref
 
 
 # --------------------------------------------------------------------------------------------
@@ -229,7 +229,7 @@ def test_rear_delay_matches_prediction(models, delay_m):
 
 def test_delay_changes_the_rear_power(models):
     half = models["half"]
-    rear = {d: expected_power(with_rear_delay(half, d), CLASS_C, 20.0).per_rsa_w["R"]
+    rear = {d: expected_power(with_rear_delay(half, d), CLASS_C, 20.0).per_rsa_power_w["R"]
             for d in (0.0, 3.2, 10.0)}
     # The effect is a few per cent, far above the integration error (< 1e-9).
     assert rear[3.2] / rear[0.0] - 1 > 0.01
@@ -245,8 +245,8 @@ def test_wheelbase_delay_matches_prediction(wheelbase_m):
     got = expected_power(half, CLASS_C, 20.0, points=16001)
     np.testing.assert_allclose(per_rsa(got), reference_power(half, CLASS_C, 20.0), rtol=1e-8)
     # The delay matters: the same model without the delay gives a different rear power.
-    no_delay = expected_power(with_rear_delay(half, 0.0), CLASS_C, 20.0).per_rsa_w["R"]
-    assert abs(got.per_rsa_w["R"] / no_delay - 1) > 0.01
+    no_delay = expected_power(with_rear_delay(half, 0.0), CLASS_C, 20.0).per_rsa_power_w["R"]
+    assert abs(got.per_rsa_power_w["R"] / no_delay - 1) > 0.01
 
 
 # --------------------------------------------------------------------------------------------
@@ -278,8 +278,8 @@ def test_two_tracks_lie_between_correlated_and_uncorrelated(models):
     np.testing.assert_allclose(per_rsa(one), correlated, rtol=1e-8)
     np.testing.assert_allclose(per_rsa(two), coherent, rtol=1e-8)
     low, high = sorted((correlated.sum(), uncorrelated.sum()))
-    assert low < two.total_w < high
-    assert abs(two.total_w / one.total_w - 1) > 0.005
+    assert low < two.total_power_w < high
+    assert abs(two.total_power_w / one.total_power_w - 1) > 0.005
     # The limits of the coherency: zero width is one track, a huge width no coherence.
     zero = expected_power(full, CLASS_C, 20.0, n_tracks=2, track_width_m=0.0)
     np.testing.assert_allclose(per_rsa(zero), per_rsa(one), rtol=1e-12)

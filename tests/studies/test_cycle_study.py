@@ -245,7 +245,7 @@ def test_quasi_stationary_expected_value_of_the_stop_go_cycle(stop_go):
         model = build_model(model_name)
 
         def power(v):
-            return expected_power(model, spectrum, v, points=1001).total_w
+            return expected_power(model, spectrum, v, points=1001).total_power_w
 
         ramps = {}
         energy = 0.0
@@ -267,7 +267,7 @@ def test_constant_speed_cycle_expected_value_is_expected_power(constant_speed):
     spectrum = RoadSpectrum.from_class("C")
     for model_name in MODELS:
         case = constant_speed[("C", "const20", model_name)]
-        want = expected_power(build_model(model_name), spectrum, 20.0).total_w
+        want = expected_power(build_model(model_name), spectrum, 20.0).total_power_w
         assert case.expected_total_power_w == pytest.approx(want, rel=1e-8)
         assert case.expected_moving_power_w == pytest.approx(want, rel=1e-8)
         np.testing.assert_array_equal(case.realizations_moving_w, case.realizations_w)
@@ -277,7 +277,7 @@ def test_constant_speed_cycle_monte_carlo_agrees_with_expected_power(constant_sp
     spectrum = RoadSpectrum.from_class("C")
     for model_name in MODELS:
         case = constant_speed[("C", "const20", model_name)]
-        want = expected_power(build_model(model_name), spectrum, 20.0).total_w
+        want = expected_power(build_model(model_name), spectrum, 20.0).total_power_w
         assert case.ci_low_w <= want <= case.ci_high_w, (model_name, case.ci_low_w, want, case.ci_high_w)
         assert case.mean_total_power_w == pytest.approx(want, rel=0.02)
 

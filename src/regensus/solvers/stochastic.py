@@ -40,16 +40,16 @@ class ExpectedPower:
         The model.
     speed_m_per_s : float
         The speed [m/s].
-    per_rsa_w : dict of str to float
+    per_rsa_power_w : dict of str to float
         Mean harvested power of each RSA [W].
-    total_w : float
+    total_power_w : float
         Their sum [W] (the model's own total, not scaled to a vehicle).
     """
 
     model_name: str
     speed_m_per_s: float
-    per_rsa_w: dict
-    total_w: float
+    per_rsa_power_w: dict
+    total_power_w: float
 
 
 def spatial_grid(spectrum: RoadSpectrum, points: int) -> np.ndarray:
@@ -189,5 +189,5 @@ def expected_total_power_vs_speed(model: SuspensionModel, spectrum: RoadSpectrum
     -------
     ndarray, shape (n_speeds,)
     """
-    return np.array([expected_power(model, spectrum, float(v), n_tracks, points=points).total_w
+    return np.array([expected_power(model, spectrum, float(v), n_tracks, points=points).total_power_w
                      for v in np.atleast_1d(speeds_m_per_s)])

@@ -460,13 +460,13 @@ def _model_cases(setup: DriveSetup, j: int, roads: tuple, energies_j: np.ndarray
     grid = expected_merit_grid(model, setup.spectrum, speeds, [r.road_class for r in roads],
                                roads[0].tracks, seat_m=merit.seat_m,
                                max_stroke_m=merit.max_stroke_m, points=2001)
-    expected_ref = np.array([e.total_w for e in expected])
+    expected_ref = np.array([e.total_power_w for e in expected])
     cases = {}
     for i, drive in enumerate(setup.drives):
         cycle = drive.cycle
         expected_all, expected_moving = quasi_stationary_power_w(cycle, speeds, expected_ref)
         expected_rsa = {c: quasi_stationary_power_w(cycle, speeds,
-                                                    [e.per_rsa_w[c] for e in expected])[0]
+                                                    [e.per_rsa_power_w[c] for e in expected])[0]
                         for c in corners}
         for road in roads:
             letter = road.road_class

@@ -210,7 +210,7 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
                                max_stroke_m=max_stroke)
         results[model.name] = RoadModelResult(
             model_name=model.name, vehicle_scale=VEHICLE_SCALE[model.name],
-            expected_total_power_w=expected.total_w, expected_per_rsa_power_w=expected.per_rsa_w,
+            expected_total_power_w=expected.total_power_w, expected_per_rsa_power_w=expected.per_rsa_power_w,
             expected_merit=merit)
     if monte_carlo is None:
         return RoadStudy(results=results, road=road, drive=drive, seat_m=seat,
