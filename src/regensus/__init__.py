@@ -36,6 +36,7 @@ _EXPORTS: dict[str, str] = {
     "ParameterError": "regensus.errors",
     "InputError": "regensus.errors",
     "DataFileError": "regensus.errors",
+    "OutputError": "regensus.errors",
     # model
     "MODEL_NAMES": "regensus.model.assembly",
     "SuspensionModel": "regensus.model.assembly",
@@ -54,6 +55,13 @@ _EXPORTS: dict[str, str] = {
     "power_transmissibility": "regensus.solvers.frequency",
     "expected_power": "regensus.solvers.stochastic",
     "TimeDomainSimulator": "regensus.solvers.timedomain",
+    "MeritRequest": "regensus.solvers.simulated_merit",
+    "FiguresOfMerit": "regensus.solvers.merit",
+    "expected_merit": "regensus.solvers.merit",
+    "harmonic_merit": "regensus.solvers.merit",
+    "sine_road_merit": "regensus.solvers.merit",
+    "weighting": "regensus.solvers.weighting",
+    "comfort_band": "regensus.solvers.weighting",
     # studies
     "RoadSpec": "regensus.studies.specs",
     "DriveSpec": "regensus.studies.specs",
