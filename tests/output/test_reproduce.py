@@ -493,8 +493,7 @@ def test_interrupt_between_figures_leaves_no_file(tmp_path, monkeypatch, capsys)
     _, err = capsys.readouterr()
     assert_interrupted(code, err)
     assert len(made) == 3
-    assert_no_temporary_files(out_dir)
-    assert {p.name for p in out_dir.iterdir()} == set()
+    assert not out_dir.exists()  # nothing written: not even the directory made for it
 
 
 class _InterruptingOS:
@@ -550,6 +549,6 @@ def test_interrupt_inside_a_file_write_leaves_no_partial_file(tmp_path, monkeypa
     _, err = capsys.readouterr()
     assert_interrupted(code, err)
     assert fake.count == at
-    assert_no_temporary_files(out_dir)
-    # the files written before it were staged, and the staging is removed: nothing is left
-    assert sorted(p.name for p in out_dir.iterdir()) == []
+    # the files written before it were staged, and the staging is removed: nothing is left,
+    # not even the directory made for them
+    assert not out_dir.exists()
