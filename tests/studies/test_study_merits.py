@@ -181,3 +181,18 @@ def test_a_cycles_quasi_stationary_efficiency_is_harvested_over_dissipated():
                         ("quarter",))
     flow = merit_groups(study.cases[("C", "stop-go", "quarter")].expected_merit)["energy_flow_w"]
     assert flow["efficiency"] == pytest.approx(flow["harvested"] / flow["dissipated"], rel=1e-12)
+
+
+def test_a_cycle_study_without_simulated_figures_gives_the_same_powers():
+    from regensus.excitation.cycles import DrivingCycle
+    from regensus.studies.cycle import cycle_study
+    from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
+
+    cycle = DrivingCycle("ramp", [0.0, 5.0, 15.0, 20.0], [0.0, 12.0, 12.0, 0.0])
+    runs = MonteCarloSpec(2, seed=3, workers=1)
+    both = [cycle_study(RoadSpec("C"), DriveSpec(cycle=cycle), runs, ("quarter",),
+                        simulated_merit=flag).cases[("C", "ramp", "quarter")]
+            for flag in (True, False)]
+    assert both[0].simulated_merit is not None and both[1].simulated_merit is None
+    assert both[1].realizations_w == pytest.approx(both[0].realizations_w, rel=1e-12, abs=0)
+    assert both[1].expected_total_power_w == both[0].expected_total_power_w

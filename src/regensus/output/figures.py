@@ -163,9 +163,12 @@ class StudyCache:
         """Driving cycles x road classes x models, Monte Carlo (Fig. 17)."""
         from regensus.studies.cycle import cycle_study
 
+        # Fig. 17 and the report show the powers and the quasi-stationary figures of merit:
+        # the runs' own figures would cost a quarter more time and be shown nowhere.
         return self.get("cycles", lambda: cycle_study(monte_carlo=self.monte_carlo,
                                                       parameters=self.parameters,
-                                                      progress=self.progress))
+                                                      progress=self.progress,
+                                                      simulated_merit=False))
 
 
 @dataclass(frozen=True)

@@ -334,7 +334,8 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
                 drives: DriveSpec | Sequence[DriveSpec] = PAPER_DRIVES,
                 monte_carlo: MonteCarloSpec = MonteCarloSpec(),
                 models: str | Sequence[str] = MODEL_NAMES, parameters: ParameterSet | None = None,
-                progress: Callable[[int, int], None] | None = None, seat_m=None) -> CycleStudy:
+                progress: Callable[[int, int], None] | None = None, seat_m=None,
+                simulated_merit: bool = True) -> CycleStudy:
     """Drive every model over every cycle on road realizations of each class.
 
     Parameters
@@ -358,6 +359,10 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     seat_m : sequence of two float, optional
         A seat ``(x, y)`` on the body, metres forward and left of the COG, for its
         Wk-weighted acceleration in the comfort figures; default none.
+    simulated_merit : bool, optional
+        Also the figures of merit of the simulated runs (Monte Carlo means with intervals);
+        default True. False keeps the powers and the quasi-stationary figures only, and
+        each run costs less (Fig. 17 shows powers alone).
 
     Returns
     -------
@@ -372,8 +377,9 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     model_objs = build_models(models, params)
     seat_m = None if seat_m is None else check_body_point(model_objs[0], seat_m)
     setup = DriveSetup(roads[0], drives, model_objs, params)
-    request, merit_warning = simulated_merit_request(setup.drives[0].step_s, 0.0, seat_m,
-                                                     params.vehicle.max_stroke_m)
+    request, merit_warning = (simulated_merit_request(setup.drives[0].step_s, 0.0, seat_m,
+                                                      params.vehicle.max_stroke_m)
+                              if simulated_merit else (None, None))
     measure = _cycle_energies_j if request is None else _measured
     rows = setup.monte_carlo(measure, monte_carlo, progress, merit=request)
     cases = {}
