@@ -22,3 +22,24 @@ def run_json(capsys, *args):
     assert code == 0, err
     assert err == ""
     return json.loads(out)
+
+
+class DiskFullAt:
+    """Stands in for ``regensus.atomic.atomic_write_bytes``: the `at`-th write fails with
+    ENOSPC (as a full disk would), the others are written."""
+
+    def __init__(self, at: int) -> None:
+        import regensus.atomic
+
+        self.at, self.count, self.names = at, 0, []
+        self.real = regensus.atomic.atomic_write_bytes
+
+    def __call__(self, path, data):
+        import errno
+        import os
+
+        self.count += 1
+        self.names.append(os.path.basename(path))
+        if self.count == self.at:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return self.real(path, data)

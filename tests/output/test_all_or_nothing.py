@@ -9,23 +9,7 @@ import os
 import pytest
 
 import regensus.atomic
-from cli_helpers import run
-
-
-class _DiskFullAt:
-    """Stands in for ``regensus.atomic.atomic_write_bytes``: the `at`-th write fails with
-    ENOSPC (as a full disk would), the others are written."""
-
-    def __init__(self, at: int) -> None:
-        self.at, self.count, self.names = at, 0, []
-        self.real = regensus.atomic.atomic_write_bytes
-
-    def __call__(self, path, data):
-        self.count += 1
-        self.names.append(os.path.basename(path))
-        if self.count == self.at:
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-        return self.real(path, data)
+from cli_helpers import DiskFullAt as _DiskFullAt, run
 
 
 @pytest.fixture
