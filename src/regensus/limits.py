@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from regensus import checks
 
 __all__ = ["MAX_MEMORY_BYTES", "MAX_SAMPLES", "MAX_SPEEDS", "MAX_TOTAL_SAMPLES", "MAX_WORKERS",
-           "check_sample_count"]
+           "check_sample_count", "largest_fitting"]
 
 #: Largest number of samples one run may ask for in memory-bound callers (about 8 h at 1 kHz).
 MAX_SAMPLES = 30_000_000
@@ -63,3 +65,29 @@ def check_sample_count(n: int, what: str, fits: str = "") -> int:
                              f"must be at most {MAX_SAMPLES:.3g} "
                              f"({fits or 'shorten the run or use a coarser step'})")
     return n
+
+
+def largest_fitting(fits: Callable[[int], bool], low: int, high: int) -> int:
+    """The largest n in [low, high] with ``fits(n)``, by bisection.
+
+    Parameters
+    ----------
+    fits : callable
+        ``fits(n) -> bool``, true up to some n and false beyond (monotone).
+    low, high : int
+        The range searched.
+
+    Returns
+    -------
+    int
+        That n, or ``low - 1`` when not even `low` fits.
+    """
+    if not fits(low):
+        return low - 1
+    while high - low > 1:
+        mid = (low + high) // 2
+        if fits(mid):
+            low = mid
+        else:
+            high = mid
+    return high if fits(high) else low

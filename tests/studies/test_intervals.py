@@ -100,6 +100,16 @@ def test_the_warning_fires_for_overlapping_intervals_only():
                                {"quarter": 4, "full": 1}) == []
 
 
+def test_a_number_needed_beyond_the_work_limits_is_said_so_with_the_most_that_fit():
+    a, b = _interval(1.0, 0.3, 5), _interval(1.2, 0.3, 5)
+    needed = realizations_to_separate(a, b)
+    (line,) = separation_warnings({"quarter": a, "full": b}, fits=lambda n: n <= needed // 3)
+    assert line.endswith(f"({5} now); more than the work limits allow for this request (at most "
+                         f"{needed // 3}): a longer run lowers the spread")
+    assert separation_warnings({"quarter": a, "full": b}, fits=lambda n: True) == \
+        separation_warnings({"quarter": a, "full": b})
+
+
 def test_the_needed_realizations_separate_two_different_means():
     """Two gamma populations, means 1.0 and 1.2, spread 30 %: at the N asked for, the
     intervals are apart in about SEPARATION_POWER of the runs; at a quarter of it, rarely."""

@@ -390,13 +390,15 @@ def cycle_study(roads: RoadSpec | Sequence[RoadSpec] = PAPER_ROADS,
     names = tuple(m.name for m in model_objs)
     return CycleStudy(cases=cases, model_names=names, step_s=float(setup.drives[0].step_s),
                       cycles=cycles, roads=roads, drives=drives, monte_carlo=monte_carlo,
-                      warnings=_separation_warnings(cases, roads, tuple(cycles), names)
+                      warnings=_separation_warnings(cases, roads, tuple(cycles), names,
+                                                    setup.realizations_fit(monte_carlo))
                       + ((merit_warning,) if merit_warning else ()))
 
 
 def _separation_warnings(cases: dict, roads: tuple, cycle_names: tuple,
-                         model_names: tuple) -> tuple:
-    """The overlapping model pairs of each (road class, cycle), on the total power."""
+                         model_names: tuple, fits=None) -> tuple:
+    """The overlapping model pairs of each (road class, cycle), on the total power; `fits`
+    says whether n realizations fit the work limits."""
     lines = []
     for road in roads:
         for cycle_name in cycle_names:
@@ -407,7 +409,7 @@ def _separation_warnings(cases: dict, roads: tuple, cycle_names: tuple,
                          for m, c in found.items()}
             scales = {m: c.vehicle_scale for m, c in found.items()}
             lines += [f"{cycle_name} on class {road.road_class}: {line}"
-                      for line in separation_warnings(intervals, scales)]
+                      for line in separation_warnings(intervals, scales, fits)]
     return tuple(lines)
 
 

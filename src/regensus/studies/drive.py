@@ -480,6 +480,22 @@ class DriveSetup:
         return check_drive_work(self.work, monte_carlo.realizations, monte_carlo.workers,
                                 default_workers(), self._too_long)
 
+    def realizations_fit(self, monte_carlo: MonteCarloSpec) -> Callable[[int], bool]:
+        """Whether n realizations of this request, on the run's workers, fit the work limits.
+
+        Parameters
+        ----------
+        monte_carlo : MonteCarloSpec
+            The run (its workers, or the default).
+
+        Returns
+        -------
+        callable
+            ``fits(n) -> bool``.
+        """
+        workers = self.check_work(monte_carlo).workers
+        return lambda n: self.work(n, workers).fits
+
     def _too_long(self, workers: int) -> Exception:
         """The error of drives too long for 2 realizations on `workers`, naming what fits."""
         return drives_too_long(lambda f, g: self.work(2, workers, f, g), self.drives, self.road,

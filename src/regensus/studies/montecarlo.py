@@ -30,6 +30,7 @@ import numpy as np
 from scipy import stats
 
 from regensus import checks
+from regensus.limits import largest_fitting
 from regensus.studies.pieces import active_store
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
@@ -234,7 +235,7 @@ def realizations_to_separate(a: ConfidenceInterval, b: ConfidenceInterval,
     return high
 
 
-def separation_warnings(intervals, scales=None) -> list[str]:
+def separation_warnings(intervals, scales=None, fits=None) -> list[str]:
     """One line for each pair of models whose confidence intervals overlap.
 
     Parameters
@@ -244,6 +245,9 @@ def separation_warnings(intervals, scales=None) -> list[str]:
     scales : mapping of str to float, optional
         Factor each model's interval is compared at (its ``vehicle_scale``: a vehicle's
         power); default 1 for all.
+    fits : callable, optional
+        ``fits(n) -> bool``: whether n realizations of this request fit the work limits; a
+        number needed beyond them is said to be so, with the most that fit.
 
     Returns
     -------
@@ -264,9 +268,14 @@ def separation_warnings(intervals, scales=None) -> list[str]:
             needed = realizations_to_separate(a, b, sa, sb)
             if needed is None:
                 continue
-            lines.append(f"the {100 * a.confidence:g} % intervals of {sa:g} x {first} and "
-                         f"{sb:g} x {second} overlap: about {needed} realizations would "
-                         f"separate them ({a.n} now)")
+            line = (f"the {100 * a.confidence:g} % intervals of {sa:g} x {first} and "
+                    f"{sb:g} x {second} overlap: about {needed} realizations would "
+                    f"separate them ({a.n} now)")
+            if fits is not None and not fits(needed):
+                most = largest_fitting(fits, a.n, needed)
+                line += (f"; more than the work limits allow for this request (at most "
+                         f"{most}): a longer run lowers the spread")
+            lines.append(line)
     return lines
 
 

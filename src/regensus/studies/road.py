@@ -232,7 +232,8 @@ def road_study(road: RoadSpec = RoadSpec(), drive: DriveSpec = DriveSpec(speed_m
             results[model.name], realizations_w=rows[:, j, 0], mean_total_power_w=ci.mean,
             mean_per_rsa_power_w=per_rsa, ci_low_w=ci.low, ci_high_w=ci.high,
             simulated_merit=simulated)
-    warnings = [*separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals}),
+    warnings = [*separation_warnings(intervals, {name: VEHICLE_SCALE[name] for name in intervals},
+                                     setup.realizations_fit(monte_carlo)),
                 *([merit_warning] if merit_warning else [])]
     return RoadStudy(results=results, road=road, drive=drive, monte_carlo=monte_carlo,
                      duration_s=prepared.averaging_s, transient_s=prepared.transient_s,

@@ -37,7 +37,7 @@ import scipy.fft
 
 from regensus import checks
 from regensus.errors import InputError
-from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES
+from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES, largest_fitting
 
 if TYPE_CHECKING:  # drive.py imports this module
     from regensus.studies.drive import PreparedDrive
@@ -312,19 +312,6 @@ def sine_work(case_samples: Sequence[int], case_corners: Sequence[int]) -> WorkE
                         peak_memory_bytes=int(BYTES_PER_PROCESS + peak))
 
 
-def _largest(fits: Callable[[int], bool], low: int, high: int) -> int:
-    """The largest n in [low, high] with fits(n), fits monotone decreasing; low - 1 if none."""
-    if not fits(low):
-        return low - 1
-    while high - low > 1:
-        mid = (low + high) // 2
-        if fits(mid):
-            low = mid
-        else:
-            high = mid
-    return high if fits(high) else low
-
-
 def _limits_text(work: WorkEstimate) -> str:
     """What the limits are, in the request's terms."""
     seconds = MAX_TOTAL_SAMPLES / (SAMPLES_PER_S_PER_WORKER * work.workers)
@@ -498,11 +485,11 @@ def check_drive_work(work_at: Callable[[int, int], WorkEstimate], realizations: 
     if work.fits:
         return work
     if given and workers > 1 and work_at(realizations, 1).fits:
-        most = _largest(lambda w: work_at(realizations, w).fits, 1, workers)
+        most = largest_fitting(lambda w: work_at(realizations, w).fits, 1, workers)
         raise checks.invalid("workers", workers,
                              f"must be at most {most} for this request ({_cost_text(work)}; "
                              f"{_limits_text(work)})")
-    largest = _largest(lambda n: work_at(n, workers).fits, 2, realizations)
+    largest = largest_fitting(lambda n: work_at(n, workers).fits, 2, realizations)
     if largest >= 2:
         raise checks.invalid("realizations", realizations,
                              f"must be at most {largest} for this request ({_cost_text(work)}; "
