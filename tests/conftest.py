@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import contextlib
 import io
+import itertools
 import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
 from hypothesis import settings
+
+import regensus.cli.progress
 
 # Hypothesis profiles (the property tests of tests/properties): "ci", the default, is
 # derandomized so every run draws the same examples; HYPOTHESIS_PROFILE=thorough draws more,
@@ -46,3 +49,16 @@ def models():
     from regensus.model.assembly import MODEL_NAMES, build_model
 
     return {name: build_model(name) for name in MODEL_NAMES}
+
+
+@pytest.fixture
+def slow_clock(monkeypatch):
+    """Every reading of the progress bar's clock is 100 s later: the bar always shows."""
+    ticks = itertools.count()
+
+    class Clock:
+        @staticmethod
+        def monotonic():
+            return 100.0 * next(ticks)
+
+    monkeypatch.setattr(regensus.cli.progress, "time", Clock)

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import csv
-import itertools
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-import regensus.cli.progress
 from regensus.cli import main
 from regensus.model.assembly import build_model
 from regensus.excitation.cycles import load_cycle
@@ -43,19 +41,6 @@ def cycle_csv(tmp_path_factory):
     path.write_text("time_s,speed_m_per_s\n" + "".join(f"{t},{v}\n" for t, v in rows),
                     encoding="utf-8")
     return path
-
-
-@pytest.fixture
-def slow_clock(monkeypatch):
-    """Every reading of the progress bar's clock is 100 s later: the bar always shows."""
-    ticks = itertools.count()
-
-    class Clock:
-        @staticmethod
-        def monotonic():
-            return 100.0 * next(ticks)
-
-    monkeypatch.setattr(regensus.cli.progress, "time", Clock)
 
 
 # --------------------------------------------------------------------------------------------

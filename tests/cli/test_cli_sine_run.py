@@ -3,29 +3,14 @@ the time left), ``--quiet``, and one line on Ctrl-C."""
 
 from __future__ import annotations
 
-import itertools
 import re
 
 import pytest
 
-import regensus.cli.progress
 from cli_helpers import run
 from regensus.solvers.timedomain import TimeDomainSimulator
 
 ARGS = ("sine", "--model", "quarter", "--speeds", "5,10")
-
-
-@pytest.fixture
-def slow_clock(monkeypatch):
-    """Every reading of the progress bar's clock is 100 s later: the bar always shows."""
-    ticks = itertools.count()
-
-    class Clock:
-        @staticmethod
-        def monotonic():
-            return 100.0 * next(ticks)
-
-    monkeypatch.setattr(regensus.cli.progress, "time", Clock)
 
 
 def test_time_method_shows_progress_in_samples_with_the_time_left(capsys, slow_clock):
