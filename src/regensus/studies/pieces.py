@@ -296,6 +296,12 @@ class RealizationStore:
         with contextlib.suppress(OSError):
             self._directory.rmdir()  # only when empty
 
+    def _resume_option(self) -> str:
+        """``--resume DIR``, the directory quoted when the shell would split it."""
+        where = os.fspath(self._directory)
+        plain = not any(c in where for c in " '\"$")
+        return f"--resume {where if plain else repr(where)}"
+
     def interrupted_text(self) -> str:
         """What an interruption leaves: ``37 of 100 realizations saved in DIR; continue with
         --resume DIR``, or ``""`` when nothing was saved (the store is then removed).
@@ -307,11 +313,8 @@ class RealizationStore:
         if self._directory is None or self.saved == 0:
             self.remove()
             return ""
-        where = os.fspath(self._directory)
-        quoted = where if all(c not in where for c in " '\"$") else repr(where)
-        return (f"{self.saved} of {self.total} realizations saved in {where}; continue with "
-                f"--resume {quoted}")
-
+        return (f"{self.saved} of {self.total} realizations saved in {self._directory}; "
+                f"continue with {self._resume_option()}")
 
     def kept_text(self) -> str:
         """After a failed run: ``37 realizations kept in DIR; the same command or --resume DIR
@@ -324,9 +327,8 @@ class RealizationStore:
         if self._directory is None or self.saved == 0:
             self.remove()
             return ""
-        where = self.interrupted_text().split("; continue with ")[-1]
         return (f"{self.saved} realizations kept in {self._directory}; the same command or "
-                f"{where} continues from them")
+                f"{self._resume_option()} continues from them")
 
 
 def first_difference(saved, now, where: str = "") -> str:
