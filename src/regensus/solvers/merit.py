@@ -23,11 +23,12 @@ probability is ``Phi(-F_static / sigma_F)`` and the stroke exceedance
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
-from threadpoolctl import threadpool_limits
+from threadpoolctl import ThreadpoolController
 
 from regensus import checks
 from regensus.errors import InputError
@@ -39,7 +40,7 @@ from regensus.model.outputs import check_body_point, merit_output_rows, static_c
 from regensus.solvers.frequency import MAX_FREQUENCY_HZ, harmonic_response
 from regensus.solvers.spectral_moments import (MomentPlan, Moments, cross_spectrum_factors,
                                                moment_plan, second_moments, simpson_weights)
-from regensus.solvers.stochastic import spatial_grid, wheel_input_cross_spectrum
+from regensus.solvers.stochastic import WheelGeometry, spatial_grid
 from regensus.solvers.weighting import comfort_band, weighting
 
 __all__ = [
@@ -340,21 +341,46 @@ def _figures(setup: _Setup, moments: Moments, scale: float, kind: str, speed, fr
 # --- random roads ---------------------------------------------------------------------------
 
 
-def _unit_speed_inputs(model: SuspensionModel, spectrum: RoadSpectrum, n, n_tracks: int,
-                       track_width_m) -> np.ndarray:
-    """Factors ``L`` of the wheel inputs' cross spectrum at 1 m/s on the grid n.
+# Caches for design sweeps: the wheel inputs and the weighting on the grid depend on the road,
+# the grid and the wheels' geometry only, not on the harvester, masses or springs. Keyed on
+# every value they are computed from (frozen dataclasses, compared exactly); bounded.
+
+
+@functools.lru_cache(maxsize=16)
+def _unit_speed_inputs(geometry: WheelGeometry, spectrum: RoadSpectrum, points: int) -> tuple:
+    """The grid n, its Simpson weights and the factors ``L`` of the wheel inputs' cross
+    spectrum at 1 m/s on it.
 
     At speed v the temporal cross spectrum at f = v n is this one over v, and df = v dn:
     the integrand over n is the same at every speed, so it is factored once.
     """
-    cross = wheel_input_cross_spectrum(model, spectrum, 1.0, n, n_tracks, track_width_m)
-    return cross_spectrum_factors(cross)
+    n = spatial_grid(spectrum, points)
+    factors = cross_spectrum_factors(geometry.cross_spectrum(spectrum, 1.0, n))
+    return _read_only(n), _read_only(simpson_weights(n)), _read_only(factors)
 
 
-def _random_moments(plan: MomentPlan, v: float, n, n_weights, inputs, wk) -> Moments:
+@functools.lru_cache(maxsize=128)
+def _wk_squared(spectrum: RoadSpectrum, points: int, v: float) -> np.ndarray:
+    """``|Wk(v n)|^2`` on the grid n of `spectrum` and `points`."""
+    return _read_only(weighting("Wk").magnitude(v * spatial_grid(spectrum, points)) ** 2)
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False  # a cached array shared by every caller
+    return array
+
+
+@functools.cache
+def _blas_controller() -> ThreadpoolController:
+    # Finding the BLAS libraries costs about a millisecond: once per process (they are all
+    # loaded by then: numpy's and scipy's, imported above).
+    return ThreadpoolController()
+
+
+def _random_moments(plan: MomentPlan, v: float, n, n_weights, inputs, wk_squared) -> Moments:
     f = v * n
     with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked later
-        return second_moments(plan, f, inputs, n_weights, wk.magnitude(f) ** 2)
+        return second_moments(plan, f, inputs, n_weights, wk_squared)
 
 
 def _check_road(n_tracks, points) -> int:
@@ -448,17 +474,16 @@ def expected_merit_grid(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m
         letters = dict.fromkeys(road_class_letter(c, error=InputError) for c in road_classes)
         factors = {c: spectrum.scaled_to(c).gd_n0_m3 / spectrum.gd_n0_m3 for c in letters}
     setup = _setup(model, seat_m, max_stroke_m)
-    n = spatial_grid(spectrum, points)
-    n_weights = simpson_weights(n)
-    inputs = _unit_speed_inputs(model, spectrum, n, n_tracks, track_width_m)
-    wk = weighting("Wk")
+    geometry = WheelGeometry.of(model, n_tracks, track_width_m)
+    n, n_weights, inputs = _unit_speed_inputs(geometry, spectrum, points)
     out = {c: [] for c in factors}
     # One BLAS thread: the products here are small, and a threaded BLAS on them is several
     # times slower on a busy machine.
-    with threadpool_limits(1):
+    with _blas_controller().limit(limits=1):
         for v in speeds:
             moments = (_zero_moments(setup.plan) if v == 0 else
-                       _random_moments(setup.plan, v, n, n_weights, inputs, wk))
+                       _random_moments(setup.plan, v, n, n_weights, inputs,
+                                       _wk_squared(spectrum, points, v)))
             for c, factor in factors.items():
                 out[c].append(_figures(setup, moments, factor, "random", v, None,
                                        "speed_m_per_s", v))

@@ -25,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg.blas import zgemm
 
 from regensus.model.assembly import SuspensionModel
 from regensus.model.energy import ExtendedLayout, dissipation_terms, harvested_power_terms, road_power_term
@@ -151,23 +152,24 @@ def _basis(model: SuspensionModel):
 def _z_amplitudes(plan: MomentPlan, frequency_hz: np.ndarray, inputs: np.ndarray) -> np.ndarray:
     """Columns z for each frequency and input column: inputs (nf, nc, r) -> (m, nf * r)."""
     nf, nc, r = inputs.shape
-    jw = 2j * np.pi * frequency_hz
+    ns = plan.model.n_states
+    jw = np.repeat(2j * np.pi * frequency_hz, r)  # column f * r + k is frequency f
+    y = inputs.transpose(1, 0, 2).reshape(nc, nf * r)
+    z = np.empty((ns + 3 * nc, nf * r), dtype=complex)
+    z[ns:ns + nc] = y
+    np.multiply(jw, y, out=z[ns + nc:ns + 2 * nc])
+    np.multiply(jw * jw, y, out=z[ns + 2 * nc:])
     if plan.modal is not None:
         lam, drive_y, drive_rate = plan.modal
-        # (ns, nf, r): xi = (V^-1 B_y Y + i w V^-1 B_y' Y) / (i w - lambda), the sums over
-        # the few wheels elementwise (a threaded BLAS is slow on such thin products).
-        by_y = sum(drive_y[:, j, None, None] * inputs[None, :, j, :] for j in range(nc))
-        by_rate = sum(drive_rate[:, j, None, None] * inputs[None, :, j, :] for j in range(nc))
-        state = (by_y + jw[None, :, None] * by_rate) / (jw[None, :] - lam[:, None])[:, :, None]
+        # xi = (V^-1 B_y Y + i w V^-1 B_y' Y) / (i w - lambda): one thin product over the
+        # wheels' [Y; i w Y] (one BLAS thread, see expected_merit_grid), one division.
+        drive = np.concatenate([drive_y, drive_rate], axis=1)
+        np.divide(drive @ z[ns:ns + 2 * nc], jw - lam[:, None], out=z[:ns])
     else:
         flat = inputs.transpose(0, 2, 1).reshape(nf * r, nc)
         response = harmonic_response(plan.model, np.repeat(frequency_hz, r), flat)
-        ns = plan.model.n_states
-        state = response.extended_amplitudes()[:, :ns].reshape(nf, r, ns).transpose(2, 0, 1)
-    y = inputs.transpose(1, 0, 2)
-    jw3 = jw[None, :, None]
-    z = np.concatenate([state, y, jw3 * y, jw3 * jw3 * y], axis=0)
-    return z.reshape(z.shape[0], nf * r)
+        z[:ns] = response.extended_amplitudes()[:, :ns].T
+    return z
 
 
 def second_moments(plan: MomentPlan, frequency_hz, inputs, weights, weighting_squared) -> Moments:
@@ -198,7 +200,9 @@ def second_moments(plan: MomentPlan, frequency_hz, inputs, weights, weighting_sq
     z = _z_amplitudes(plan, np.asarray(frequency_hz, dtype=float), inputs)
     r = inputs.shape[2]
     column_weights = np.repeat(weights, r)
-    sigma_z = (z * column_weights) @ z.conj().T
+    # sum_f c_f z_f z_f^H as (z^H)^H-free BLAS: zgemm gives conj(z) (c z)^T = sigma^T
+    # without a conjugated copy of z (z.T is z's own memory in Fortran order).
+    sigma_z = zgemm(1.0, z.T, (z * column_weights).T, trans_a=2).T
     cov = np.real(plan.basis @ sigma_z @ plan.basis.conj().T)
     mean_square = np.einsum("ks,st,kt->k", plan.rows, cov, plan.rows)
     amplitude = (plan.rows[list(plan.weighted)] @ plan.basis) @ z

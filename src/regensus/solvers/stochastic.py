@@ -26,8 +26,8 @@ from regensus.solvers.frequency import current_transfer
 from regensus.model.assembly import SuspensionModel
 from regensus.excitation.iso8608 import RoadSpectrum, isotropic_coherency
 
-__all__ = ["ExpectedPower", "expected_power", "expected_total_power_vs_speed", "spatial_grid",
-           "wheel_input_cross_spectrum"]
+__all__ = ["ExpectedPower", "WheelGeometry", "expected_power", "expected_total_power_vs_speed",
+           "spatial_grid", "wheel_input_cross_spectrum"]
 
 
 @dataclass(frozen=True)
@@ -72,6 +72,86 @@ def spatial_grid(spectrum: RoadSpectrum, points: int) -> np.ndarray:
     return np.geomspace(spectrum.n_min_cycles_per_m, spectrum.n_max_cycles_per_m, points)
 
 
+@dataclass(frozen=True)
+class WheelGeometry:
+    """All the wheel inputs' cross spectrum takes from a model: hashable, for caches.
+
+    Two models with equal geometries (the harvester, masses or springs may differ) have the
+    same wheel inputs on the same road.
+
+    Attributes
+    ----------
+    delays_m : tuple of float
+        Each corner's distance behind the front axle [m], in corner order.
+    tracks : tuple of int
+        Each corner's track (0 left, 1 right).
+    n_tracks : {1, 2}
+        1: left and right tracks identical; 2: coherent by the isotropic coherency.
+    track_width_m : float or None
+        Separation of the tracks [m] on two tracks; None on one (it plays no part).
+    """
+
+    delays_m: tuple
+    tracks: tuple
+    n_tracks: int
+    track_width_m: float | None
+
+    @classmethod
+    def of(cls, model: SuspensionModel, n_tracks: int = 1,
+           track_width_m: float | None = None) -> WheelGeometry:
+        """The geometry of `model`'s wheels on `n_tracks` tracks.
+
+        Parameters
+        ----------
+        model : SuspensionModel
+            Gives the corners: their delays and tracks.
+        n_tracks : {1, 2}
+            As in :func:`wheel_input_cross_spectrum`; default 1.
+        track_width_m : float, optional
+            Separation of the tracks [m] (two tracks); default the vehicle's track width.
+
+        Returns
+        -------
+        WheelGeometry
+        """
+        width = None
+        if n_tracks != 1:
+            width = model.vehicle.track_width_m if track_width_m is None else float(track_width_m)
+        return cls(tuple(float(c.behind_front_axle_m) for c in model.corners),
+                   tuple(int(c.track) for c in model.corners), n_tracks, width)
+
+    def cross_spectrum(self, spectrum: RoadSpectrum, speed_m_per_s: float,
+                       n_cycles_per_m: np.ndarray) -> np.ndarray:
+        """The cross spectrum of :func:`wheel_input_cross_spectrum` for these wheels.
+
+        Parameters
+        ----------
+        spectrum : RoadSpectrum
+            The road's displacement PSD.
+        speed_m_per_s : float
+            Constant speed v [m/s], > 0 (not checked here).
+        n_cycles_per_m : ndarray, shape (nf,)
+            Spatial frequencies n [cycle/m].
+
+        Returns
+        -------
+        ndarray, complex, shape (nf, n_corners, n_corners)
+            ``G[f, j, l]`` [m^2/Hz], Hermitian in (j, l).
+        """
+        n = np.asarray(n_cycles_per_m, dtype=float)
+        corners = len(self.delays_m)
+        phase = np.exp(-2j * np.pi * n[:, None] * np.array(self.delays_m)[None, :])  # (nf, wheel)
+        G = spectrum.psd(n) / speed_m_per_s  # temporal PSD per Hz at f = v n
+        if self.n_tracks == 1:
+            coupling = np.ones((n.size, corners, corners))
+        else:
+            rho = isotropic_coherency(n, self.track_width_m, spectrum.waviness)
+            tracks = np.array(self.tracks)
+            same = tracks[:, None] == tracks[None, :]
+            coupling = np.where(same[None], 1.0, rho[:, None, None])
+        return coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
+
+
 def wheel_input_cross_spectrum(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
                                n_cycles_per_m: np.ndarray, n_tracks: int = 1,
                                track_width_m: float | None = None) -> np.ndarray:
@@ -102,19 +182,8 @@ def wheel_input_cross_spectrum(model: SuspensionModel, spectrum: RoadSpectrum, s
     ndarray, complex, shape (nf, n_corners, n_corners)
         ``G[f, j, l]`` [m^2/Hz], Hermitian in (j, l).
     """
-    n = np.asarray(n_cycles_per_m, dtype=float)
-    delays = np.array([c.behind_front_axle_m for c in model.corners])
-    phase = np.exp(-2j * np.pi * n[:, None] * delays[None, :])  # (nf, wheel)
-    G = spectrum.psd(n) / speed_m_per_s  # temporal PSD per Hz at f = v n
-    if n_tracks == 1:
-        coupling = np.ones((n.size, model.n_corners, model.n_corners))
-    else:
-        width = model.vehicle.track_width_m if track_width_m is None else float(track_width_m)
-        rho = isotropic_coherency(n, width, spectrum.waviness)
-        tracks = np.array([c.track for c in model.corners])
-        same = tracks[:, None] == tracks[None, :]
-        coupling = np.where(same[None], 1.0, rho[:, None, None])
-    return coupling * phase[:, :, None] * np.conj(phase[:, None, :]) * G[:, None, None]
+    geometry = WheelGeometry.of(model, n_tracks, track_width_m)
+    return geometry.cross_spectrum(spectrum, speed_m_per_s, n_cycles_per_m)
 
 
 def expected_power(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
