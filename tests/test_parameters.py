@@ -146,7 +146,7 @@ def test_every_key_has_a_rule():
     covered = set(POSITIVE_VEHICLE + NON_NEGATIVE_VEHICLE) | {"cog_to_front_axle_m", "cog_to_left_track_m",
                                                                "max_stroke_m"}
     assert covered == set(VehicleParameters.keys())
-    covered = set(POSITIVE_HARVESTER + EFFICIENCIES) | {"loss_damping_n_s_per_m"}
+    covered = set(POSITIVE_HARVESTER + EFFICIENCIES) | {"loss_damping_n_s_per_m", "transmission"}
     assert covered == set(HarvesterParameters.keys())
 
 

@@ -234,6 +234,8 @@ class ParameterSection:
     _OPTIONAL: frozenset[str] = frozenset()
     # Keys that also accept a keyword string.
     _KEYWORDS: Mapping[str, tuple[str, ...]] = {}
+    # Keys whose value is one of these words and never a number (case-insensitive).
+    _CHOICES: Mapping[str, tuple[str, ...]] = {}
 
     @classmethod
     def keys(cls) -> list[str]:
@@ -250,6 +252,9 @@ class ParameterSection:
         name = f"{cls.SECTION}.{key}"
         if value is None and key in cls._OPTIONAL:
             return None
+        if key in cls._CHOICES:
+            return checks.one_of(name, value, cls._CHOICES[key], ParameterError,
+                                 case_sensitive=False)
         if isinstance(value, str) and key in cls._KEYWORDS:
             word = value.strip().lower()
             if word in cls._KEYWORDS[key]:
@@ -460,8 +465,8 @@ def _check_typed(cls: type[ParameterSection], key: str, value: Any, where: str) 
     """A file's (or mapping's) number is a number: only a keyword may be text there. Text
     that reads as a number is for ``--set``, which is text by nature; in a TOML file
     ``body_mass_kg = "1200"`` is a string, most likely a slip, so it is refused."""
-    if not isinstance(value, str):
-        return
+    if not isinstance(value, str) or key in cls._CHOICES:
+        return  # a word parameter's value is checked as it is read
     keywords = cls._KEYWORDS.get(key, ())
     if value.strip().lower() in keywords:
         return

@@ -55,6 +55,7 @@ def test_params_shows_the_valid_range_the_parameters_are_checked_against(capsys)
     data = run_json(capsys, "params", "--set", "vehicle.wheelbase_m=2.5")
     ranges = data["valid_ranges"]
     keys = {f"{s}.{k}" for s in ("vehicle", "harvester") for k in data[s]}
+    keys -= {"harvester.transmission"}  # a word, not a number: its valid words are in its error
     assert keys <= set(ranges)
     assert ranges["vehicle.body_mass_kg"] == {"min": 0.1, "max": 1e6, "min_open": False,
                                               "max_open": False, "unit": "kg",

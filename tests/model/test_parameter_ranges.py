@@ -57,7 +57,8 @@ def test_every_parameter_and_derived_value_has_a_range():
     cog = {"cog_to_front_axle_m", "cog_to_left_track_m"}  # bounded by the wheelbase/track
     assert {f"vehicle.{k}" for k in VehicleParameters.keys() if k not in cog} == {
         k for k in VALID_RANGES if k.startswith("vehicle.")}
-    assert {f"harvester.{k}" for k in HarvesterParameters.keys()} == {
+    words = {"transmission"}  # one of a few words (TRANSMISSIONS), not a number with a range
+    assert {f"harvester.{k}" for k in HarvesterParameters.keys() if k not in words} == {
         k for k in VALID_RANGES if k.startswith("harvester.")}
     ranged = {k.partition(".")[2] for k in DERIVED_RANGES}
     unranged = {f.name for f in dataclasses.fields(DerivedHarvester)} - ranged

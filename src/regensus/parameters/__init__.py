@@ -25,6 +25,7 @@ from regensus import checks
 from regensus.errors import DataFileError, ParameterError
 from regensus.parameters.ranges import (
     DERIVED_RANGES,
+    TRANSMISSIONS,
     VALID_RANGES,
     ValidRange,
     check_in_range,
@@ -41,19 +42,9 @@ from regensus.parameter_input import (
 )
 
 __all__ = [
-    "VehicleParameters",
-    "HarvesterParameters",
-    "DerivedHarvester",
-    "ParameterSet",
-    "EQ3_LOSS_DAMPING",
-    "COG_POSITIONS",
-    "load_parameters",
-    "parse_assignment",
-    "split_dotted",
-    "ValidRange",
-    "VALID_RANGES",
-    "DERIVED_RANGES",
-    "valid_range",
+    "VehicleParameters", "HarvesterParameters", "DerivedHarvester", "ParameterSet",
+    "EQ3_LOSS_DAMPING", "COG_POSITIONS", "TRANSMISSIONS", "load_parameters", "parse_assignment",
+    "split_dotted", "ValidRange", "VALID_RANGES", "DERIVED_RANGES", "valid_range",
 ]
 
 #: Value of ``loss_damping_n_s_per_m`` that selects Eq. (3)'s loss damping.
@@ -269,10 +260,15 @@ class HarvesterParameters(ParameterSection):
         eta_tp (0.92), eta_pg (0.80), eta_g (0.65), used only by Eq. (3)'s c_L.
     generator_constant_v_s_per_rad : float
         k_e = Bl r_g, 0.018 V s/rad.
+    transmission : {"linear", "one-way-clutch", "motion-rectifier"}
+        How the output side (flywheel, gears, generator) is coupled to the stroke: the
+        paper's always-engaged ``"linear"`` model (default), engaged in compression only, or
+        in both directions with the output turning one way (:data:`TRANSMISSIONS`).
     """
 
     SECTION = "harvester"
     _KEYWORDS = {"loss_damping_n_s_per_m": (EQ3_LOSS_DAMPING,)}
+    _CHOICES = {"transmission": tuple(TRANSMISSIONS)}
 
     top_plate_mass_kg: float = 3.72
     planet_gear_mass_kg: float = 0.049
@@ -294,8 +290,10 @@ class HarvesterParameters(ParameterSection):
     efficiency_planetary: float = 0.80
     efficiency_generator: float = 0.65
     generator_constant_v_s_per_rad: float = 0.018
+    transmission: str = "linear"
 
     def __post_init__(self) -> None:
+        checks.one_of("harvester.transmission", self.transmission, TRANSMISSIONS, ParameterError)
         eq3 = self.loss_damping_n_s_per_m == EQ3_LOSS_DAMPING
         for dotted, limits in VALID_RANGES.items():
             section, _, key = dotted.partition(".")

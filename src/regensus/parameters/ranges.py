@@ -16,7 +16,8 @@ from dataclasses import dataclass
 from regensus import checks
 from regensus.errors import ParameterError
 
-__all__ = ["ValidRange", "VALID_RANGES", "DERIVED_RANGES", "valid_range", "check_in_range"]
+__all__ = ["ValidRange", "VALID_RANGES", "DERIVED_RANGES", "TRANSMISSIONS", "valid_range",
+           "check_in_range"]
 
 
 # Below 1 % a stage passes on almost nothing; the bound also keeps the product of the three
@@ -129,6 +130,16 @@ DERIVED_RANGES: dict[str, ValidRange] = {
         0.0, 1e7, "N s/m", "kappa^2 / (R + R_e); above 1e7 N s/m the circuit locks the stroke"),
     "derived.eq3_loss_damping_n_s_per_m": ValidRange(
         0.0, 1e6, "N s/m", "Eq. (3)'s c_L, bounded as harvester.loss_damping_n_s_per_m"),
+}
+
+
+#: The valid values of ``harvester.transmission`` (a word, not a number), with what each is:
+#: how the RSA's rotating output side (flywheel, planetary gear, generator) is coupled to the
+#: stroke. See "The harvester as built: one-way clutch" in docs/model.md.
+TRANSMISSIONS: dict[str, str] = {
+    "linear": "always engaged both ways, the paper's linear inerter and damper (Eq. 3)",
+    "one-way-clutch": "engaged in compression only; the output coasts on in extension",
+    "motion-rectifier": "two clutches: engaged both ways, the output always turning one way",
 }
 
 
