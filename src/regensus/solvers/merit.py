@@ -38,8 +38,9 @@ from regensus.excitation.wheel_inputs import harmonic_wheel_inputs
 from regensus.model.assembly import SuspensionModel
 from regensus.model.outputs import check_body_point, merit_output_rows, static_corner_loads_n
 from regensus.solvers.frequency import MAX_FREQUENCY_HZ, harmonic_response
-from regensus.solvers.spectral_moments import (MomentPlan, Moments, cross_spectrum_factors,
-                                               moment_plan, second_moments, simpson_weights)
+from regensus.solvers.spectral_moments import (InputColumns, MomentPlan, Moments, column_moments,
+                                               cross_spectrum_factors, input_columns, moment_plan,
+                                               second_moments, simpson_weights)
 from regensus.solvers.stochastic import WheelGeometry, spatial_grid
 from regensus.solvers.weighting import comfort_band, weighting
 
@@ -343,9 +344,8 @@ def _figures(setup: _Setup, moments: Moments, scale: float, kind: str, speed, fr
 
 # Caches for design sweeps: the wheel inputs and the weighting on the grid depend on the road,
 # the grid and the wheels' geometry only, not on the harvester, masses or springs. Keyed on
-# every value they are computed from (frozen dataclasses, compared exactly); bounded.
-
-
+# every value they are computed from (frozen dataclasses, compared exactly); bounded; only
+# read (input_columns makes its own read-only arrays).
 @functools.lru_cache(maxsize=16)
 def _unit_speed_inputs(geometry: WheelGeometry, spectrum: RoadSpectrum, points: int) -> tuple:
     """The grid n, its Simpson weights and the factors ``L`` of the wheel inputs' cross
@@ -356,18 +356,18 @@ def _unit_speed_inputs(geometry: WheelGeometry, spectrum: RoadSpectrum, points: 
     """
     n = spatial_grid(spectrum, points)
     factors = cross_spectrum_factors(geometry.cross_spectrum(spectrum, 1.0, n))
-    return _read_only(n), _read_only(simpson_weights(n)), _read_only(factors)
+    return n, simpson_weights(n), factors
 
 
-@functools.lru_cache(maxsize=128)
-def _wk_squared(spectrum: RoadSpectrum, points: int, v: float) -> np.ndarray:
-    """``|Wk(v n)|^2`` on the grid n of `spectrum` and `points`."""
-    return _read_only(weighting("Wk").magnitude(v * spatial_grid(spectrum, points)) ** 2)
-
-
-def _read_only(array: np.ndarray) -> np.ndarray:
-    array.flags.writeable = False  # a cached array shared by every caller
-    return array
+@functools.lru_cache(maxsize=8)
+def _speed_columns(geometry: WheelGeometry, spectrum: RoadSpectrum, points: int,
+                   v: float) -> InputColumns:
+    """The input columns at speed v: ``f = v n``, the inputs' factors, Simpson's weights
+    and ``|Wk(f)|^2`` (about 1 MB each: a few speeds kept)."""
+    n, n_weights, inputs = _unit_speed_inputs(geometry, spectrum, points)
+    f = v * n
+    with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked later
+        return input_columns(f, inputs, n_weights, weighting("Wk").magnitude(f) ** 2)
 
 
 @functools.cache
@@ -375,12 +375,6 @@ def _blas_controller() -> ThreadpoolController:
     # Finding the BLAS libraries costs about a millisecond: once per process (they are all
     # loaded by then: numpy's and scipy's, imported above).
     return ThreadpoolController()
-
-
-def _random_moments(plan: MomentPlan, v: float, n, n_weights, inputs, wk_squared) -> Moments:
-    f = v * n
-    with np.errstate(over="ignore", invalid="ignore"):  # out-of-range speeds: checked later
-        return second_moments(plan, f, inputs, n_weights, wk_squared)
 
 
 def _check_road(n_tracks, points) -> int:
@@ -391,7 +385,7 @@ def _check_road(n_tracks, points) -> int:
 
 def _zero_moments(plan: MomentPlan) -> Moments:
     return Moments(np.zeros(len(plan.names)), np.zeros(len(plan.weighted)),
-                    {name: 0.0 for name in plan.forms})
+                    {name: 0.0 for name in plan.terms})
 
 
 def expected_merit(model: SuspensionModel, spectrum: RoadSpectrum, speed_m_per_s: float,
@@ -475,15 +469,13 @@ def expected_merit_grid(model: SuspensionModel, spectrum: RoadSpectrum, speeds_m
         factors = {c: spectrum.scaled_to(c).gd_n0_m3 / spectrum.gd_n0_m3 for c in letters}
     setup = _setup(model, seat_m, max_stroke_m)
     geometry = WheelGeometry.of(model, n_tracks, track_width_m)
-    n, n_weights, inputs = _unit_speed_inputs(geometry, spectrum, points)
     out = {c: [] for c in factors}
     # One BLAS thread: the products here are small, and a threaded BLAS on them is several
     # times slower on a busy machine.
-    with _blas_controller().limit(limits=1):
-        for v in speeds:
+    with _blas_controller().limit(limits=1), np.errstate(over="ignore", invalid="ignore"):
+        for v in speeds:  # out-of-range speeds: checked in _figures
             moments = (_zero_moments(setup.plan) if v == 0 else
-                       _random_moments(setup.plan, v, n, n_weights, inputs,
-                                       _wk_squared(spectrum, points, v)))
+                       column_moments(setup.plan, _speed_columns(geometry, spectrum, points, v)))
             for c, factor in factors.items():
                 out[c].append(_figures(setup, moments, factor, "random", v, None,
                                        "speed_m_per_s", v))

@@ -22,6 +22,7 @@ solved by :func:`regensus.solvers.frequency.harmonic_response` instead.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,8 +35,11 @@ from regensus.solvers.frequency import harmonic_response
 
 __all__ = [
     "MODAL_CONDITION_LIMIT",
+    "InputColumns",
     "MomentPlan",
     "Moments",
+    "column_moments",
+    "input_columns",
     "moment_plan",
     "second_moments",
     "simpson_weights",
@@ -65,9 +69,10 @@ class MomentPlan:
         Their rows on ``w``.
     weighted : tuple of int
         Indices of the outputs whose frequency-weighted mean square is wanted too.
-    forms : dict of str to ndarray
+    terms : dict of str to PowerTerm
         The powers: ``road_input``, the four dissipation terms of
-        :data:`regensus.model.energy.DISSIPATION_TERMS`, ``harvested_<corner>``; forms on ``w``.
+        :data:`regensus.model.energy.DISSIPATION_TERMS`, ``harvested_<corner>``
+        (:class:`regensus.model.energy.PowerTerm`; :attr:`forms` gives them as forms on ``w``).
     basis : ndarray, complex, shape (size, n_states + 3 n_corners)
         ``w = basis z`` with ``z = [xi; y; i w y; -w^2 y]``, xi the modal coordinates (or the
         state when `modal` is None).
@@ -79,9 +84,25 @@ class MomentPlan:
     names: tuple
     rows: np.ndarray
     weighted: tuple
-    forms: dict
+    terms: dict
     basis: np.ndarray
     modal: tuple | None
+
+    @property
+    def forms(self) -> dict:
+        """Each power as a symmetric form ``Q`` on ``w`` (mean power ``trace(Q E[w w^T])``)."""
+        return {name: term.form() for name, term in self.terms.items()}
+
+    @functools.cached_property
+    def _stacked_terms(self) -> tuple:
+        # Every product c_k (a_k . w)(b_k . w) of every power in one array, and which power
+        # each belongs to: the means are then two array products, not one form per power.
+        terms = list(self.terms.values())
+        left = np.concatenate([t.left for t in terms])
+        right = np.concatenate([t.right for t in terms])
+        coefficients = np.concatenate([t.coefficients for t in terms])
+        owner = np.repeat(np.arange(len(terms)), [t.coefficients.size for t in terms])
+        return left, right, coefficients, owner
 
 
 @dataclass(frozen=True)
@@ -120,12 +141,12 @@ def moment_plan(model: SuspensionModel, outputs: OutputRows, weighted_names=()) 
     MomentPlan
     """
     weighted = tuple(outputs.index(name) for name in weighted_names)
-    forms = {"road_input": road_power_term(model).form()}
-    forms.update({name: term.form() for name, term in dissipation_terms(model).items()})
+    terms = {"road_input": road_power_term(model)}
+    terms.update(dissipation_terms(model))
     for corner, term in harvested_power_terms(model).items():
-        forms[f"harvested_{corner}"] = term.form()
+        terms[f"harvested_{corner}"] = term
     basis, modal = _basis(model)
-    return MomentPlan(model, outputs.names, outputs.extended(model), weighted, forms, basis, modal)
+    return MomentPlan(model, outputs.names, outputs.extended(model), weighted, terms, basis, modal)
 
 
 def _basis(model: SuspensionModel):
@@ -149,27 +170,117 @@ def _basis(model: SuspensionModel):
     return basis, modal
 
 
-def _z_amplitudes(plan: MomentPlan, frequency_hz: np.ndarray, inputs: np.ndarray) -> np.ndarray:
-    """Columns z for each frequency and input column: inputs (nf, nc, r) -> (m, nf * r)."""
+@dataclass(frozen=True)
+class InputColumns:
+    """The inputs of :func:`column_moments` as columns of ``z``, independent of the model.
+
+    Built by :func:`input_columns` once per road, grid and speed and shared by every model
+    on them (a design sweep).
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (N,)
+        Each column's frequency [Hz]; ``N = nf r``, column ``f r + k`` is the input's
+        factor column k at the f-th frequency.
+    y : ndarray, complex, shape (3 n_corners, N)
+        The input part of ``z``: ``[Y; i w Y; -w^2 Y]`` per column [m, m/s, m/s^2].
+    weights : ndarray, shape (N,)
+        Each column's quadrature weight.
+    weighted_weights : ndarray, shape (N,)
+        The weights times ``|W(f)|^2`` of the frequency weighting.
+    sigma_y : ndarray, complex, shape (3 n_corners, 3 n_corners)
+        ``sum_columns weights y y^H``: the input block of ``sum c z z^H``, the same for
+        every model.
+    """
+
+    frequency_hz: np.ndarray
+    y: np.ndarray
+    weights: np.ndarray
+    weighted_weights: np.ndarray
+    sigma_y: np.ndarray
+
+
+def input_columns(frequency_hz, inputs, weights, weighting_squared) -> InputColumns:
+    """The model-independent part of :func:`second_moments`, built once for many models.
+
+    Parameters
+    ----------
+    frequency_hz, inputs, weights, weighting_squared
+        As in :func:`second_moments`.
+
+    Returns
+    -------
+    InputColumns
+        Its arrays are read-only (they may be shared through a cache).
+    """
     nf, nc, r = inputs.shape
-    ns = plan.model.n_states
-    jw = np.repeat(2j * np.pi * frequency_hz, r)  # column f * r + k is frequency f
-    y = inputs.transpose(1, 0, 2).reshape(nc, nf * r)
-    z = np.empty((ns + 3 * nc, nf * r), dtype=complex)
-    z[ns:ns + nc] = y
-    np.multiply(jw, y, out=z[ns + nc:ns + 2 * nc])
-    np.multiply(jw * jw, y, out=z[ns + 2 * nc:])
+    frequency = np.repeat(np.asarray(frequency_hz, dtype=float), r)
+    jw = 2j * np.pi * frequency
+    y = np.empty((3 * nc, nf * r), dtype=complex)
+    y[:nc] = inputs.transpose(1, 0, 2).reshape(nc, nf * r)
+    np.multiply(jw, y[:nc], out=y[nc:2 * nc])
+    np.multiply(jw * jw, y[:nc], out=y[2 * nc:])
+    column_weights = np.repeat(np.asarray(weights, dtype=float), r)
+    weighted = column_weights * np.repeat(weighting_squared, r)
+    arrays = (frequency, y, column_weights, weighted, _weighted_gram(y, column_weights, y))
+    for array in arrays:
+        array.flags.writeable = False
+    return InputColumns(*arrays)
+
+
+def _weighted_gram(a: np.ndarray, weights: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``sum_columns weights a b^H`` by one zgemm, no conjugated copy: zgemm gives
+    ``conj(b) (weights a)^T``, its transpose (``a.T`` is ``a``'s memory in Fortran order)."""
+    return zgemm(1.0, b.T, (a * weights).T, trans_a=2).T
+
+
+def _state_amplitudes(plan: MomentPlan, columns: InputColumns) -> np.ndarray:
+    """The state part of ``z``, shape (n_states, N): modal coordinates or the state."""
+    nc = plan.model.n_corners
     if plan.modal is not None:
         lam, drive_y, drive_rate = plan.modal
         # xi = (V^-1 B_y Y + i w V^-1 B_y' Y) / (i w - lambda): one thin product over the
         # wheels' [Y; i w Y] (one BLAS thread, see expected_merit_grid), one division.
         drive = np.concatenate([drive_y, drive_rate], axis=1)
-        np.divide(drive @ z[ns:ns + 2 * nc], jw - lam[:, None], out=z[:ns])
-    else:
-        flat = inputs.transpose(0, 2, 1).reshape(nf * r, nc)
-        response = harmonic_response(plan.model, np.repeat(frequency_hz, r), flat)
-        z[:ns] = response.extended_amplitudes()[:, :ns].T
-    return z
+        jw = 2j * np.pi * columns.frequency_hz
+        return np.divide(drive @ columns.y[:2 * nc], jw - lam[:, None])
+    response = harmonic_response(plan.model, columns.frequency_hz, columns.y[:nc].T)
+    return np.ascontiguousarray(response.extended_amplitudes()[:, :plan.model.n_states].T)
+
+
+def column_moments(plan: MomentPlan, columns: InputColumns) -> Moments:
+    """Second moments of the plan's outputs and powers from prepared input columns.
+
+    The same as :func:`second_moments` (to rounding), with the model-independent part
+    (:func:`input_columns`) built once.
+
+    Parameters
+    ----------
+    plan : MomentPlan
+        What to compute.
+    columns : InputColumns
+        The inputs, weights and weighting.
+
+    Returns
+    -------
+    Moments
+    """
+    state = _state_amplitudes(plan, columns)
+    # sum c z z^H by blocks, z = [state; y]: the y block is the columns' own.
+    s_ss = _weighted_gram(state, columns.weights, state)
+    s_sy = _weighted_gram(state, columns.weights, columns.y)
+    sigma_z = np.block([[s_ss, s_sy], [s_sy.conj().T, columns.sigma_y]])
+    cov = np.real(plan.basis @ sigma_z @ plan.basis.conj().T)
+    mean_square = np.einsum("ks,st,kt->k", plan.rows, cov, plan.rows)
+    ns = state.shape[0]
+    picks = plan.rows[list(plan.weighted)] @ plan.basis
+    amplitude = picks[:, :ns] @ state + picks[:, ns:] @ columns.y
+    weighted = (np.abs(amplitude) ** 2 * columns.weighted_weights).sum(axis=1)
+    left, right, coefficients, owner = plan._stacked_terms
+    products = coefficients * ((left @ cov) * right).sum(axis=1)
+    means = np.bincount(owner, weights=products, minlength=len(plan.terms))
+    powers = {name: float(mean) for name, mean in zip(plan.terms, means)}
+    return Moments(mean_square, weighted, powers)
 
 
 def second_moments(plan: MomentPlan, frequency_hz, inputs, weights, weighting_squared) -> Moments:
@@ -197,18 +308,7 @@ def second_moments(plan: MomentPlan, frequency_hz, inputs, weights, weighting_sq
     -------
     Moments
     """
-    z = _z_amplitudes(plan, np.asarray(frequency_hz, dtype=float), inputs)
-    r = inputs.shape[2]
-    column_weights = np.repeat(weights, r)
-    # sum_f c_f z_f z_f^H as (z^H)^H-free BLAS: zgemm gives conj(z) (c z)^T = sigma^T
-    # without a conjugated copy of z (z.T is z's own memory in Fortran order).
-    sigma_z = zgemm(1.0, z.T, (z * column_weights).T, trans_a=2).T
-    cov = np.real(plan.basis @ sigma_z @ plan.basis.conj().T)
-    mean_square = np.einsum("ks,st,kt->k", plan.rows, cov, plan.rows)
-    amplitude = (plan.rows[list(plan.weighted)] @ plan.basis) @ z
-    weighted = (np.abs(amplitude) ** 2 * (column_weights * np.repeat(weighting_squared, r))).sum(axis=1)
-    powers = {name: float(np.sum(form * cov)) for name, form in plan.forms.items()}
-    return Moments(mean_square, weighted, powers)
+    return column_moments(plan, input_columns(frequency_hz, inputs, weights, weighting_squared))
 
 
 def simpson_weights(x) -> np.ndarray:
