@@ -22,8 +22,8 @@ from regensus.output.files import (check_output_dir, check_result, prepare_outpu
                                    staged_output, to_jsonable)
 
 __all__ = ["Context", "DeferredHelpOption", "MODEL_OPTION", "SINGLE_MODEL_OPTION", "band",
-           "common_options", "models", "not_given", "road_options", "RunInterrupted",
-           "remember_argv", "resume_option", "PIECES_PREFIX"]
+           "common_options", "executor_options", "models", "not_given", "road_options",
+           "RunInterrupted", "remember_argv", "resume_option", "PIECES_PREFIX"]
 
 #: A number that is not finite, as Python or numpy print it in a text result.
 _NOT_FINITE_TEXT = re.compile(r"(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])", re.IGNORECASE)
@@ -367,6 +367,42 @@ def _at_most_once(option: str, values: tuple):
     if len(values) > 1:
         raise checks.invalid(option, list(values), "must be given at most once")
     return values[0] if values else None
+
+
+def executor_options(func):
+    """Attach ``--workers N`` and ``--scheduler ADDRESS`` and run the command on that executor.
+
+    The command runs inside :func:`regensus.studies.executor.use_executor` with the executor
+    of the two options (:func:`~regensus.studies.executor.executor_for`): ``--scheduler``
+    (or the environment variable ``DASK_SCHEDULER_ADDRESS`` when neither option is given)
+    sends the parallel work to that Dask cluster, else ``--workers`` local processes (default
+    one per core, at most 8). Both together are refused. A scheduler that does not answer is
+    refused in one line before any work. Apply it below :func:`common_options`.
+
+    Parameters
+    ----------
+    func : callable
+        The command function, taking the :class:`Context` first.
+
+    Returns
+    -------
+    callable
+    """
+    @click.option("--workers", "workers", type=int, default=None, metavar="N",
+                  help="Local worker processes for the parallel work (default: one per core, "
+                       "at most 8).")
+    @click.option("--scheduler", "scheduler", default=None, metavar="ADDRESS",
+                  help="Send the parallel work to the Dask cluster of this scheduler, e.g. "
+                       "tcp://10.0.0.5:8786 (default: $DASK_SCHEDULER_ADDRESS, else this "
+                       "machine).")
+    @functools.wraps(func)
+    def wrapper(ctx, *args, workers=None, scheduler=None, **kwargs):
+        from regensus.studies.executor import executor_for, use_executor
+
+        with executor_for(workers, scheduler) as executor, use_executor(executor):
+            return func(ctx, *args, **kwargs)
+
+    return wrapper
 
 
 # --------------------------------------------------------------------------------------------

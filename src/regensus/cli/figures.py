@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import click
 
-from regensus import checks
-from regensus.limits import MAX_WORKERS
-from regensus.cli.common import common_options, not_given, resume_option
+from regensus.cli.common import common_options, executor_options, not_given, resume_option
 
 __all__ = ["FigureKey", "figure", "reproduce"]
 
@@ -39,6 +37,7 @@ class FigureKey(click.ParamType):
 @click.option("--seed", type=int, default=1, show_default=True)
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @common_options
+@executor_options
 @resume_option
 def figure(ctx, numbers, realizations, seed, quiet):
     """Make figures by number (the paper's 7-15, 17) or name (tradeoff, energy_flow): PNG, SVG, CSV.
@@ -92,12 +91,11 @@ def figure(ctx, numbers, realizations, seed, quiet):
 @click.option("--realizations", type=int, default=100, show_default=True,
               help="Road realizations per case for Fig. 17 (>= 2).")
 @click.option("--seed", type=int, default=1, show_default=True)
-@click.option("--workers", type=int, default=None,
-              help="Processes for the Monte Carlo (default: one per core).")
 @click.option("--quiet", is_flag=True, help="No progress display.")
 @common_options
+@executor_options
 @resume_option
-def reproduce(ctx, realizations, seed, workers, quiet):
+def reproduce(ctx, realizations, seed, quiet):
     """Run every analysis of the paper: figures (PNG, SVG, CSV), summary.json, report.html.
 
     \f
@@ -110,17 +108,13 @@ def reproduce(ctx, realizations, seed, workers, quiet):
     seed : int
         Seed of the road realizations (Fig. 17) and of Fig. 14's road profiles, >= 0;
         default 1.
-    workers : int or None
-        Processes for the Monte Carlo (>= 1); None, the default, is one per core.
     quiet : bool
         No progress display.
     """
     from regensus.output.reproduce import reproduce as run
     from regensus.studies.specs import MonteCarloSpec
 
-    if workers is not None:  # here, so the message names the option
-        checks.integer("--workers", workers, minimum=1, maximum=MAX_WORKERS)
-    monte_carlo = MonteCarloSpec(realizations, seed, workers=workers)
+    monte_carlo = MonteCarloSpec(realizations, seed)  # on the --workers/--scheduler executor
     if ctx.out is None:
         raise not_given("--out", "must name the directory the results are written to, "
                                  "e.g. --out results")

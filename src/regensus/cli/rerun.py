@@ -32,8 +32,10 @@ __all__ = ["RELATIVE_TOLERANCE", "rerun"]
 RELATIVE_TOLERANCE = 1e-12
 
 #: Options a rerun sets itself (parameter files, output, display) instead of taking them
-#: from the record.
-_SET_BY_RERUN = ("vehicle", "harvester", "assignments", "out", "as_json", "resume", "quiet")
+#: from the record; a recorded Dask scheduler may be long gone, and any engine gives the
+#: same numbers, so a rerun runs here (or on $DASK_SCHEDULER_ADDRESS).
+_SET_BY_RERUN = ("vehicle", "harvester", "assignments", "out", "as_json", "resume", "quiet",
+                 "scheduler")
 #: Numbers that differ from run to run by nature, not compared (``summary.json``'s timing).
 _VOLATILE_KEYS = ("run time [s]",)
 

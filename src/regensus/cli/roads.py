@@ -12,8 +12,8 @@ import functools
 import click
 
 from regensus import checks
-from regensus.cli.common import (MODEL_OPTION, band, common_options, models, resume_option,
-                                 road_options)
+from regensus.cli.common import (MODEL_OPTION, band, common_options, executor_options, models,
+                                 resume_option, road_options)
 from regensus.cli.merit import (merit_columns, merit_json, merit_line, parse_seat,
                                 seat_option)
 
@@ -54,6 +54,7 @@ def _resume_needs_realizations(func):
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @seat_option
 @common_options
+@executor_options
 @_resume_needs_realizations  # before resume_option prepares the directory
 @resume_option
 def road(ctx, model_name, speed, road_class, tracks, n_min, n_max, realizations, seed, duration,
@@ -214,6 +215,7 @@ def _write_road_files(out, study, data: dict, speed: float) -> str:
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @seat_option
 @common_options
+@executor_options
 @resume_option
 def cycle(ctx, model_name, cycle_name, road_class, tracks, n_min, n_max, realizations, seed,
           confidence, step_s, quiet, seat):

@@ -38,7 +38,7 @@ CSV_PREFIX = "provenance: "
 HTML_ID = "regensus-provenance"
 #: Options that change where or how a run reports, never its numbers: left out of the
 #: identity of a run (:func:`request_identity`).
-VOLATILE_OPTIONS = ("out", "as_json", "quiet", "resume", "workers")
+VOLATILE_OPTIONS = ("out", "as_json", "quiet", "resume", "workers", "scheduler")
 
 _state: dict = {"builder": None, "record": None}
 

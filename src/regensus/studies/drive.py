@@ -24,12 +24,16 @@ driving cycle, so it is done once, here (:class:`DriveSetup`):
 * before any of that is built or run, the work estimate of the whole Monte Carlo run and
   its refusal beyond the work limits, naming the realizations, workers, duration or step
   that would fit (:mod:`regensus.studies.workload`); default workers are cut to those whose
-  memory fits;
-* the realizations over the Monte Carlo spec's workers, with ``progress(done, total)``.
+  memory fits (on a Dask cluster the time is estimated on its workers, the memory on one);
+* the realizations over the Monte Carlo spec's workers, or the active executor
+  (:mod:`regensus.studies.executor`: local processes or a Dask cluster), with
+  ``progress(done, total)``.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -45,7 +49,8 @@ from regensus.limits import MAX_SAMPLES, check_sample_count
 from regensus.model.assembly import SuspensionModel, build_model
 from regensus.parameters import ParameterSet
 from regensus.solvers.timedomain import TimeDomainResult, TimeDomainSimulator
-from regensus.studies.montecarlo import default_workers, run_realizations
+from regensus.studies.executor import LocalExecutor, active_executor, default_workers
+from regensus.studies.montecarlo import run_realizations
 from regensus.studies.run_length import (MIN_ROAD_WAVELENGTHS, MIN_TIME_CONSTANTS,
                                         check_covers_road, check_long_enough,
                                         check_transient_tolerance, slowest_time_constant_s,
@@ -425,9 +430,20 @@ class DriveSetup:
                 progress(k, n)
 
         self._build()  # here, after the check, so the forked workers share them
-        rows = run_realizations(lambda seed: self.realization(seed, measure, merit), monte_carlo.seed,
-                                n, work.workers, done)
+        # A partial of the bound method pickles (for a Dask cluster) with the set-up, which
+        # leaves its samplers and simulators behind (:meth:`__getstate__`).
+        task = functools.partial(self.realization, measure=measure, merit=merit)
+        executor = active_executor()
+        workers = work.workers if isinstance(executor, LocalExecutor) else None
+        rows = run_realizations(task, monte_carlo.seed, n, workers, done)
         return np.array(rows)
+
+    def __getstate__(self) -> dict:
+        """The set-up without its built samplers and simulators, which are large (weights
+        for every time sample) and quick to rebuild: a Dask worker builds its own."""
+        state = dict(self.__dict__)
+        state.update(_samplers=None, _simulators={})
+        return state
 
     def work(self, realizations: int, workers: int, samples_fraction: float = 1.0,
              road_fraction: float = 1.0) -> WorkEstimate:
@@ -477,8 +493,26 @@ class DriveSetup:
         WorkEstimate
             The estimate, with the workers the run uses.
         """
-        return check_drive_work(self.work, monte_carlo.realizations, monte_carlo.workers,
-                                default_workers(), self._too_long)
+        work_at, workers, default = self._work_of_executor(monte_carlo)
+        return check_drive_work(work_at, monte_carlo.realizations, workers, default,
+                                self._too_long)
+
+    def _work_of_executor(self, monte_carlo: MonteCarloSpec) -> tuple:
+        """``(work_at, workers, default_workers)`` for :func:`check_drive_work` on the active
+        executor: local processes (the spec's workers, else the executor's), or a cluster."""
+        executor = active_executor()
+        if isinstance(executor, LocalExecutor):
+            workers = monte_carlo.workers if monte_carlo.workers is not None else executor.requested
+            return self.work, workers, default_workers()
+        # A cluster's workers are its own: the time is estimated on them all, the memory on
+        # one (each holds its realization in its own memory), and none is cut.
+        cluster = executor.workers
+
+        def on_cluster(realizations: int, workers: int) -> WorkEstimate:
+            return dataclasses.replace(self.work(realizations, 1),
+                                       workers=max(1, min(cluster, realizations)))
+
+        return on_cluster, 1, 1
 
     def realizations_fit(self, monte_carlo: MonteCarloSpec) -> Callable[[int], bool]:
         """Whether n realizations of this request, on the run's workers, fit the work limits.
@@ -494,7 +528,8 @@ class DriveSetup:
             ``fits(n) -> bool``.
         """
         workers = self.check_work(monte_carlo).workers
-        return lambda n: self.work(n, workers).fits
+        work_at = self._work_of_executor(monte_carlo)[0]
+        return lambda n: work_at(n, workers).fits
 
     def _too_long(self, workers: int) -> Exception:
         """The error of drives too long for 2 realizations on `workers`, naming what fits."""

@@ -10,20 +10,17 @@ undercovers at the few realizations such runs use). :func:`separation_warnings` 
 two models' intervals overlap and how many realizations would separate them.
 
 Realization ``r`` always draws its road from ``SeedSequence(seed).spawn(N)[r]``, so a seed
-gives the same numbers on any number of workers. Work is split over processes by
-realization; each worker returns its rows and the parent puts them back in order, saving
-each into a :class:`~regensus.studies.pieces.RealizationStore` when one is in use, so an
-interrupted run continues with only the missing realizations. Workers ignore Ctrl-C; the
-parent stops them on ``KeyboardInterrupt``.
+gives the same numbers on any number of workers. The realizations go through the active
+executor (:mod:`regensus.studies.executor`: local processes or a Dask cluster); the parent
+puts the rows back in order, saving each into a
+:class:`~regensus.studies.pieces.RealizationStore` when one is in use, so an interrupted run
+continues with only the missing realizations. Workers ignore Ctrl-C; the parent stops them
+on ``KeyboardInterrupt``.
 """
 
 from __future__ import annotations
 
 import math
-import multiprocessing
-import os
-import signal
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +28,7 @@ from scipy import stats
 
 from regensus import checks
 from regensus.limits import largest_fitting
+from regensus.studies.executor import LocalExecutor, active_executor, default_workers
 from regensus.studies.pieces import active_store
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
@@ -297,62 +295,6 @@ def realization_seeds(seed: int, n: int) -> list[np.random.SeedSequence]:
     return np.random.SeedSequence(check_seed(seed)).spawn(int(n))
 
 
-def default_workers() -> int:
-    """Worker processes to use by default: the machine's cores, at most 8."""
-    return max(1, min(8, os.cpu_count() or 1))
-
-
-_TASK = None
-
-
-def _run_block(indices_and_seeds):
-    return [(r, _TASK(seq)) for r, seq in indices_and_seeds]
-
-
-def _start_worker(parent_pid: int) -> None:
-    """Initializer of a worker process: ignore Ctrl-C, die with the parent, one BLAS thread."""
-    # A Ctrl-C at the terminal reaches the whole process group; the parent alone handles
-    # it (stops the pool, says what was saved), so a worker prints no traceback.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _die_with_parent(parent_pid)
-    _limit_threads()
-
-
-def _die_with_parent(parent_pid: int) -> None:
-    # Linux: a SIGKILL when the parent dies (killed with -9 it cannot stop its workers),
-    # so no orphan keeps computing.
-    try:
-        import ctypes
-
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):  # pragma: no cover - not Linux
-        return
-    if os.getppid() != parent_pid:  # the parent died before prctl took effect
-        os._exit(1)
-
-
-def _limit_threads() -> None:
-    # Each worker does single-threaded BLAS: the processes already fill the cores.
-    try:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(1)
-    except ImportError:  # pragma: no cover - threadpoolctl is a declared dependency
-        pass
-
-
-def _stop_processes(processes) -> None:
-    """Terminate worker processes and wait for them (killed if they do not end)."""
-    for process in processes:
-        process.terminate()
-    for process in processes:
-        process.join(timeout=5)
-        if process.is_alive():  # pragma: no cover - a worker stuck in C code
-            process.kill()
-            process.join()
-
-
 def run_realizations(task, seed: int, n: int, workers: int | None = None, progress=None,
                      store=None) -> list:
     """Evaluate ``task(seed_sequence)`` for every realization, in order.
@@ -367,7 +309,10 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
     n : int
         Number of realizations.
     workers : int, optional
-        Processes (default :func:`default_workers`); 1 runs in this process.
+        Local processes; 1 runs in this process. Default None: the active executor
+        (:func:`regensus.studies.executor.active_executor`: local processes, one per core
+        by default, or a Dask cluster). Given, it replaces a local active executor's
+        workers; a Dask cluster's are its own.
     progress : callable, optional
         Called with the number of realizations done so far (those loaded from the store
         included).
@@ -385,9 +330,9 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
     Notes
     -----
     On Ctrl-C (``KeyboardInterrupt``) or an error the worker processes are terminated and
-    waited for before the exception goes on: none is left running.
+    waited for (on a Dask cluster: the tasks not yet run are cancelled) before the exception
+    goes on: none is left running.
     """
-    global _TASK
     seeds = realization_seeds(seed, n)
     store = active_store() if store is None else store
     pieces = store.open_run(seed, n) if store is not None else None
@@ -398,7 +343,8 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
     todo = [r for r in range(n) if results[r] is None]
     state = {"done": n - len(todo)}
 
-    def finished(r: int, value) -> None:
+    def finished(k: int, value) -> None:
+        r = todo[k]
         results[r] = value
         if pieces is not None:
             pieces.save(r, value)
@@ -408,38 +354,12 @@ def run_realizations(task, seed: int, n: int, workers: int | None = None, progre
 
     if progress is not None and state["done"]:
         progress(state["done"])
-    workers = default_workers() if workers is None else max(1, int(workers))
-    workers = min(workers, max(1, len(todo)))
-    if workers == 1 or "fork" not in multiprocessing.get_all_start_methods():
-        for r in todo:
-            finished(r, task(seeds[r]))
-        return results
-    _TASK = task  # inherited by the forked workers
-    try:
-        # With a store, one realization per task: each is saved the moment it finishes, so an
-        # interruption loses at most the realizations under way.
-        _run_parallel(todo, seeds, workers, finished, 1 if pieces is not None else 4)
-    finally:
-        _TASK = None
+    executor = active_executor()
+    if workers is not None and isinstance(executor, LocalExecutor):
+        executor = LocalExecutor(max(1, int(workers)))
+    # With a store, one realization per task: each is saved the moment it finishes, so an
+    # interruption loses at most the realizations under way. Else small batches keep the
+    # progress display moving and the load balanced.
+    executor.map(task, [seeds[r] for r in todo], on_result=finished,
+                 largest_batch=1 if pieces is not None else 4)
     return results
-
-
-def _run_parallel(todo: list, seeds: list, workers: int, finished, largest_block: int) -> None:
-    """The realizations `todo` over `workers` forked processes, each passed to `finished`
-    as its block returns; on any exception the pool is stopped before it goes on."""
-    # Small blocks keep the progress display moving and the load balanced.
-    block = max(1, min(largest_block, len(todo) // (4 * workers) or 1))
-    blocks = [[(r, seeds[r]) for r in todo[i:i + block]] for i in range(0, len(todo), block)]
-    before = set(multiprocessing.active_children())
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
-                               initializer=_start_worker, initargs=(os.getpid(),))
-    try:
-        futures = [pool.submit(_run_block, b) for b in blocks]
-        for future in as_completed(futures):
-            for r, value in future.result():
-                finished(r, value)
-    except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        _stop_processes([p for p in multiprocessing.active_children() if p not in before])
-        raise
-    pool.shutdown(wait=True)
