@@ -20,7 +20,7 @@ import sys
 
 import click
 
-from regensus.cli import figures, frequency, rerun, roads, sine
+from regensus.cli import design, figures, frequency, rerun, roads, sine
 from regensus.cli.common import RunInterrupted, remember_argv
 from regensus.cli.usage import Group, usage_line
 from regensus.errors import RegensusError
@@ -41,7 +41,8 @@ def cli():
 
 
 for _command in (frequency.params, frequency.freq, frequency.calibrate, sine.sine, roads.road,
-                 roads.cycle, figures.figure, figures.reproduce, rerun.rerun):
+                 roads.cycle, design.sweep, design.optimize, figures.figure, figures.reproduce,
+                 rerun.rerun):
     cli.add_command(_command)
 
 
