@@ -248,8 +248,9 @@ def sweep(variations, scenario: Scenario, models=("quarter", "half", "full"),
                              f"invalid; the first: {reasons[0]})", ParameterError)
     valid = [i for i in range(len(designs)) if i not in reasons]
     items = [designs[i] for i in valid] + [None]  # the baseline last
+    # A cycle's design is costly: each one saved the moment it is done.
     results = run_designs(_DesignTask(scenario, names, params, keys), items, store,
-                          scenario.seed, progress)
+                          scenario.seed, progress, 1 if scenario.kind == "cycle" else None)
     baseline = results.pop()
     for i, value in zip(valid, results):
         if not isinstance(value, np.ndarray):

@@ -47,24 +47,28 @@ class SweepWork:
     samples_per_design : int
         Cost of one design (all models) in the work limits' samples
         (:func:`~regensus.studies.scenario.evaluation_samples`).
-    workers : int
-        Workers the designs are spread over.
+    workers : int, optional
+        Workers the designs are spread over; default 1.
+    extra : int, optional
+        Evaluations beyond the designs: 1, the baseline (default); 0 when `designs` counts
+        it (an optimizer's evaluations).
     """
 
     designs: int
     models: int
     samples_per_design: int
     workers: int = 1
+    extra: int = 1
 
     @property
     def total_samples(self) -> int:
         """Samples of the whole sweep, the baseline included."""
-        return (self.designs + 1) * self.samples_per_design
+        return (self.designs + self.extra) * self.samples_per_design
 
     @property
     def peak_memory_bytes(self) -> int:
         """Memory of the table and the results kept [bytes]."""
-        return (self.designs + 1) * self.models * BYTES_PER_ROW
+        return (self.designs + self.extra) * self.models * BYTES_PER_ROW
 
     @property
     def wall_time_s(self) -> float:
@@ -77,9 +81,19 @@ class SweepWork:
         return (self.total_samples <= MAX_TOTAL_SAMPLES
                 and self.peak_memory_bytes <= MAX_MEMORY_BYTES)
 
-    def text(self) -> str:
-        """``1600 designs x 3 models: about 40 s on 2 workers``."""
-        return (f"{self.designs} designs x {self.models} model(s): about "
+    def text(self, noun: str = "designs") -> str:
+        """``1600 designs x 3 model(s): about 40 s on 2 worker(s)``.
+
+        Parameters
+        ----------
+        noun : str, optional
+            What :attr:`designs` counts; default ``"designs"``.
+
+        Returns
+        -------
+        str
+        """
+        return (f"{self.designs} {noun} x {self.models} model(s): about "
                 f"{format_duration(self.wall_time_s)} on {self.workers} worker(s)")
 
 
@@ -110,7 +124,7 @@ def sweep_work(variations, scenario: Scenario, models, parameters: ParameterSet 
     return SweepWork(designs, len(names), evaluation_samples(scenario, names, params), workers)
 
 
-def check_sweep_work(work: SweepWork, what: str = "designs") -> SweepWork:
+def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "designs") -> SweepWork:
     """Refuse a sweep beyond the work limits, naming the most designs that fit.
 
     Parameters
@@ -119,6 +133,8 @@ def check_sweep_work(work: SweepWork, what: str = "designs") -> SweepWork:
         The estimate.
     what : str, optional
         The ``NAME`` of the message; default ``"designs"``.
+    noun : str, optional
+        What the designs are in the message; default ``"designs"``.
 
     Returns
     -------
@@ -132,11 +148,11 @@ def check_sweep_work(work: SweepWork, what: str = "designs") -> SweepWork:
     """
     if work.fits:
         return work
-    by_samples = MAX_TOTAL_SAMPLES // max(1, work.samples_per_design) - 1
-    by_memory = MAX_MEMORY_BYTES // (work.models * BYTES_PER_ROW) - 1
+    by_samples = MAX_TOTAL_SAMPLES // max(1, work.samples_per_design) - work.extra
+    by_memory = MAX_MEMORY_BYTES // (work.models * BYTES_PER_ROW) - work.extra
     most = max(0, min(by_samples, by_memory))
     raise checks.invalid(what, work.designs, f"must be at most {most} for this request "
-                         f"({work.designs} designs x {work.models} model(s) are about "
+                         f"({work.designs} {noun} x {work.models} model(s) are about "
                          f"{work.total_samples:.2g} samples' worth, {work.text().split(': ')[1]}, "
                          f"and need about {format_bytes(work.peak_memory_bytes)}; the limits are "
                          f"{MAX_TOTAL_SAMPLES:.2g} samples and {format_bytes(MAX_MEMORY_BYTES)})")
@@ -148,7 +164,7 @@ class _SerialExecutor:
     workers = 1
     description = "this process"
 
-    def map(self, function, items, *, on_result=None) -> list:
+    def map(self, function, items, *, on_result=None, largest_batch=None) -> list:
         results = []
         for k, item in enumerate(items):
             results.append(function(item))
@@ -172,7 +188,8 @@ def active_design_executor():
 
 
 def run_designs(task: Callable, items: list, store=None, seed: int = 0,
-                progress: Callable[[int, int], None] | None = None) -> list:
+                progress: Callable[[int, int], None] | None = None,
+                largest_batch: int | None = None) -> list:
     """``task(item)`` for every item through the active executor, each result saved in the
     pieces store as it finishes (keyed by its index) and loaded from it instead of run again.
 
@@ -188,6 +205,9 @@ def run_designs(task: Callable, items: list, store=None, seed: int = 0,
         Recorded with the pieces (a store's run is seed and count); default 0.
     progress : callable, optional
         ``progress(done, total)`` before the first and after each.
+    largest_batch : int, optional
+        Most items per task (1 for costly items: each is saved the moment it finishes);
+        default the executor's batching.
 
     Returns
     -------
@@ -215,5 +235,6 @@ def run_designs(task: Callable, items: list, store=None, seed: int = 0,
         if progress is not None:
             progress(done[0], len(items))
 
-    active_design_executor().map(task, [items[k] for k in todo], on_result=finished)
+    active_design_executor().map(task, [items[k] for k in todo], on_result=finished,
+                                 largest_batch=largest_batch)
     return results

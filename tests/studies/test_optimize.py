@@ -1,0 +1,130 @@
+"""The optimizer: a constrained optimum meets its constraints and beats the sweep's grid, the
+same seed gives the same design on any number of workers, a two-objective front, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from regensus.errors import InputError
+from regensus.studies.design import FIGURE_NAMES, Scenario, sweep
+from regensus.studies.optimize import Constraint, Objective, optimize
+from regensus.studies.pareto import dominates
+
+RANDOM = Scenario("random", speed_m_per_s=20.0, road_class="C")
+# More generator, less viscous damping: the trade the issue asks about.
+VARY = ("harvester.generator_constant_v_s_per_rad=0.005:0.1:6:log",
+        "vehicle.shock_damping_n_s_per_m=0:1000:6")
+COMFORT = "weighted_acceleration_rms_m_per_s2<=baseline"
+
+
+def _local(workers: int):
+    executor = pytest.importorskip("regensus.studies.executor")
+    return executor.use_executor(executor.LocalExecutor(workers))
+
+
+def test_constrained_optimum_meets_its_constraint_and_beats_the_grid():
+    with _local(1):  # small batches: this process is quicker than starting workers for each
+        _constrained_optimum()
+
+
+def _constrained_optimum():
+    grid = sweep(VARY, RANDOM, models="quarter").table
+    limit = RANDOM.evaluate(__import__("regensus").ParameterSet(), "quarter")[
+        "weighted_acceleration_rms_m_per_s2"]
+    feasible = grid[grid["weighted_acceleration_rms_m_per_s2"] <= limit]
+    best_on_grid = feasible["harvested_power_w"].max()
+    result = optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
+                      max_evaluations=250)
+    assert result.constraints_met
+    assert result.best_figures["weighted_acceleration_rms_m_per_s2"] <= limit
+    assert result.best_figures["harvested_power_w"] >= best_on_grid
+    assert result.best_figures["harvested_power_w"] > 3 * result.baseline_figures["harvested_power_w"]
+    assert result.evaluations <= 250
+    # The figures reported are those of the parameters reported.
+    from regensus.parameters import ParameterSet
+
+    again = RANDOM.evaluate(ParameterSet().with_assignments(
+        [f"{k}={v!r}" for k, v in result.best_parameters.items()]), "quarter")
+    assert again == result.best_figures
+    low, high = 0.005, 0.1
+    assert low <= result.best_parameters["harvester.generator_constant_v_s_per_rad"] <= high
+    data = result.to_dict()
+    assert set(data) >= {"best", "baseline", "evaluations", "constraints_met"}
+    assert set(data["best"]) == {"parameters", "figures"} and set(data["baseline"]) == {"figures"}
+
+
+def test_the_same_seed_gives_the_same_design_on_any_number_of_workers():
+    runs = []
+    for workers in (1, 2):
+        with _local(workers):
+            runs.append(optimize(VARY, RANDOM, "min:tyre_load_ratio_max",
+                                 ["harvested_power_w>=0.5"], model="quarter", seed=7,
+                                 max_evaluations=81))
+    assert runs[0].to_dict() == runs[1].to_dict()
+    assert runs[0].best_figures["harvested_power_w"] >= 0.5
+
+
+def test_two_objectives_give_a_feasible_non_dominated_front():
+    with _local(1):
+        result = optimize(VARY, RANDOM, ["max:harvested_power_w", "min:weighted_acceleration_rms_m_per_s2"],
+                          ["tyre_load_ratio_max<=0.3"], model="quarter", max_evaluations=121)
+    front = result.front
+    assert len(front) >= 3 and result.evaluations <= 121
+    assert (front["tyre_load_ratio_max"] <= 0.3).all()
+    values = front[["harvested_power_w", "weighted_acceleration_rms_m_per_s2"]].to_numpy()
+    for i in range(len(values)):
+        assert not any(dominates(values[j], values[i], ("max", "min")) for j in range(len(values)))
+    # "best" is the front's point best in the first objective.
+    assert result.best_figures["harvested_power_w"] == front["harvested_power_w"].max()
+    assert list(front.columns) == [*result.best_parameters, *FIGURE_NAMES]
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: Objective.from_text("max:power"), "--objective = 'max:power': must name a figure "
+     "of merit: one of harvested_power_w, road_input_power_w"),
+    (lambda: Objective.from_text("harvested_power_w"), "must be written max:NAME or min:NAME"),
+    (lambda: Constraint.from_text("tyre_load<=1"), "--constraint = 'tyre_load<=1': must name a "
+     "figure of merit: one of harvested_power_w"),
+    (lambda: Constraint.from_text("tyre_load_ratio_max<1"), "must be written NAME<=VALUE or "
+     "NAME>=VALUE"),
+    (lambda: Constraint.from_text("tyre_load_ratio_max<=lots"), "must be written NAME<=VALUE"),
+    (lambda: Constraint.from_text("tyre_load_ratio_max<=nan"), "must bound the figure by a "
+     "finite number or baseline"),
+    (lambda: optimize(VARY, RANDOM, "min:pitch_acceleration_rms_rad_per_s2", model="quarter",
+                      max_evaluations=100), "must name a figure the quarter model has"),
+    (lambda: optimize(["harvester.gear_ratio=20"], RANDOM, "max:harvested_power_w"),
+     "--vary = 'harvester.gear_ratio': must span a range to optimize over"),
+    (lambda: optimize(VARY, RANDOM, "max:harvested_power_w", max_evaluations=10),
+     "max_evaluations = 10: must be at least 21"),
+    (lambda: optimize(VARY, RANDOM, "max:harvested_power_w", max_evaluations=10**9),
+     "max_evaluations = 1000000000: must be at most"),
+    (lambda: optimize(VARY, RANDOM, ["max:harvested_power_w"] * 2),
+     "must name two different figures"),
+])
+def test_bad_input_is_one_line(call, message):
+    with pytest.raises(InputError) as info:
+        call()
+    assert message in str(info.value) and "\n" not in str(info.value)
+
+
+def test_every_evaluation_is_counted_and_the_baseline_is_the_first():
+    calls = []
+    original = Scenario.evaluate
+
+    def counted(self, parameters, model_name):
+        calls.append(parameters)
+        return original(self, parameters, model_name)
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(Scenario, "evaluate", counted)
+    try:
+        with _local(1):
+            result = optimize(VARY, RANDOM, "max:harvested_power_w", model="quarter",
+                              max_evaluations=50)
+    finally:
+        mp.undo()
+    # The baseline, one population of 20 and compass steps of at most 4, within the budget.
+    assert result.evaluations == len(calls) and 45 < len(calls) <= 50
+    assert calls[0].harvester.generator_constant_v_s_per_rad == 0.018
+    assert np.isfinite(result.best_figures["harvested_power_w"])
