@@ -70,6 +70,15 @@ _EXPORTS: dict[str, str] = {
     "sine_speed_study": "regensus.studies.sine",
     "road_study": "regensus.studies.road",
     "cycle_study": "regensus.studies.cycle",
+    "Variation": "regensus.studies.variation",
+    "Scenario": "regensus.studies.scenario",
+    "SweepResult": "regensus.studies.design",
+    "sweep": "regensus.studies.design",
+    "pareto_front": "regensus.studies.pareto",
+    "Objective": "regensus.studies.objectives",
+    "Constraint": "regensus.studies.objectives",
+    "OptimizationResult": "regensus.studies.optimize",
+    "optimize": "regensus.studies.optimize",
     # outputs
     "reproduce": "regensus.output.reproduce",
 }
