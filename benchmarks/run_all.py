@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-BENCHMARKS = ("bench_time_domain.py", "bench_fig17.py", "bench_merit.py")
+BENCHMARKS = ("bench_time_domain.py", "bench_fig17.py", "bench_merit.py", "bench_sweep.py")
 
 
 def main() -> int:
