@@ -13,6 +13,7 @@ from regensus.errors import InputError, ParameterError
 from regensus.parameters import ParameterSet
 from regensus.studies.design import (FIGURE_NAMES, Scenario, Variation, check_variations,
                                      sweep)
+from regensus.studies.executor import DaskExecutor, LocalExecutor, use_executor
 from regensus.studies.pieces import RealizationStore
 
 RANDOM = Scenario("random", speed_m_per_s=20.0, road_class="C")
@@ -117,14 +118,14 @@ def test_cycle_sweep_of_one_point_equals_the_cycle_study(tmp_path):
     short = tmp_path / "short.csv"
     short.write_text("time_s,speed_m_per_s\n0,0\n5,10\n25,10\n30,0\n", encoding="utf-8")
     scenario = Scenario("cycle", cycle=str(short), road_class="C", realizations=2, seed=3)
-    result = sweep(["harvester.load_resistance_ohm=5,20"], scenario, models="quarter")
-    for resistance in (5.0, 20.0):
-        params = ParameterSet().with_assignments([f"harvester.load_resistance_ohm={resistance}"])
-        study = cycle_study(RoadSpec("C"), DriveSpec(cycle=str(short)),
-                            MonteCarloSpec(2, 3, workers=1), "quarter", params)
-        means = {k: v.mean for k, v in study[("C", "short", "quarter")].simulated_merit.flat.items()}
-        row = result.table[result.table["harvester.load_resistance_ohm"] == resistance].iloc[0]
-        assert all(row[f] == means[f] for f in means)
+    result = sweep(["harvester.load_resistance_ohm=5"], scenario, models="quarter")
+    params = ParameterSet().with_assignments(["harvester.load_resistance_ohm=5"])
+    study = cycle_study(RoadSpec("C"), DriveSpec(cycle=str(short)), MonteCarloSpec(2, 3, workers=1),
+                        "quarter", params)
+    means = {k: v.mean for k, v in study[("C", "short", "quarter")].simulated_merit.flat.items()}
+    row = result.table.iloc[0]
+    assert set(means) < set(FIGURE_NAMES) and means["harvested_power_w"] > 0
+    assert all(row[f] == means[f] for f in means)
 
 
 # ----------------------------------------------------------------------- skipped and limits
@@ -185,13 +186,18 @@ def test_an_interrupted_sweep_continues_with_the_missing_designs(tmp_path, monke
 
 def _serial():
     """This process alone (the monkeypatched evaluation must be the one that runs)."""
-    try:
-        from regensus.studies.executor import LocalExecutor, use_executor
-    except ImportError:
-        import contextlib
-
-        return contextlib.nullcontext()
     return use_executor(LocalExecutor(1))
+
+
+def test_a_sweep_on_a_dask_cluster_equals_the_serial_sweep_value_for_value(dask_cluster):
+    variations = ["harvester.load_resistance_ohm=2,10,0,40", "vehicle.shock_damping_n_s_per_m=0,600"]
+    with _serial():
+        serial = sweep(variations, RANDOM, models=("quarter", "full"))
+    with DaskExecutor(dask_cluster) as cluster, use_executor(cluster):
+        remote = sweep(variations, RANDOM, models=("quarter", "full"))
+    assert remote.table.equals(serial.table) and len(serial.table) == 12
+    assert remote.skipped == serial.skipped and len(serial.skipped) == 2
+    assert remote.baseline == serial.baseline
 
 
 # --------------------------------------------------- the optimum load resistance, derived

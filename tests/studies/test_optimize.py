@@ -8,6 +8,7 @@ import pytest
 
 from regensus.errors import InputError
 from regensus.studies.design import FIGURE_NAMES, Scenario, sweep
+from regensus.studies.executor import LocalExecutor, use_executor
 from regensus.studies.optimize import Constraint, Objective, optimize
 from regensus.studies.pareto import dominates
 
@@ -19,8 +20,7 @@ COMFORT = "weighted_acceleration_rms_m_per_s2<=baseline"
 
 
 def _local(workers: int):
-    executor = pytest.importorskip("regensus.studies.executor")
-    return executor.use_executor(executor.LocalExecutor(workers))
+    return use_executor(LocalExecutor(workers))
 
 
 def test_constrained_optimum_meets_its_constraint_and_beats_the_grid():

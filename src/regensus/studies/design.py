@@ -30,8 +30,8 @@ import numpy as np
 from regensus import checks
 from regensus.errors import ParameterError, RegensusError
 from regensus.parameters import ParameterSet
-from regensus.studies.design_runs import (SweepWork, active_design_executor, check_sweep_work,
-                                          run_designs, sweep_work)
+from regensus.studies.design_runs import SweepWork, check_sweep_work, run_designs, sweep_work
+from regensus.studies.executor import active_executor
 from regensus.studies.pareto import pareto_front
 from regensus.studies.scenario import FIGURE_NAMES, FIGURE_SENSES, Scenario, check_models
 from regensus.studies.variation import (MAX_VARIATION_POINTS, Variation, check_variations,
@@ -232,7 +232,7 @@ def sweep(variations, scenario: Scenario, models=("quarter", "half", "full"),
         raise checks.invalid("scenario", scenario, "must be a Scenario")
     names = check_models(models)
     params = parameters if parameters is not None else ParameterSet()
-    workers = getattr(active_design_executor(), "workers", 1)
+    workers = active_executor().workers
     check_sweep_work(sweep_work(variations, scenario, names, params, workers))
     keys = tuple(v.key for v in variations)
     designs = list(itertools.product(*(v.values for v in variations)))

@@ -22,12 +22,12 @@ import numpy as np
 from regensus import checks
 from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES
 from regensus.parameters import ParameterSet
+from regensus.studies.executor import active_executor
 from regensus.studies.scenario import Scenario, check_models, evaluation_samples
 from regensus.studies.variation import check_variations
 from regensus.studies.workload import SAMPLES_PER_S_PER_WORKER, format_bytes, format_duration
 
-__all__ = ["BYTES_PER_ROW", "SweepWork", "active_design_executor", "check_sweep_work",
-           "run_designs", "sweep_work"]
+__all__ = ["BYTES_PER_ROW", "SweepWork", "check_sweep_work", "run_designs", "sweep_work"]
 
 #: Memory per row of the table and per design kept until the sweep ends [bytes]: the
 #: figures, the varied values, the model name and the pandas and bookkeeping around them,
@@ -158,35 +158,6 @@ def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "design
                          f"{MAX_TOTAL_SAMPLES:.2g} samples and {format_bytes(MAX_MEMORY_BYTES)})")
 
 
-class _SerialExecutor:
-    """In this process, one item after the other (until the executor module lands)."""
-
-    workers = 1
-    description = "this process"
-
-    def map(self, function, items, *, on_result=None, largest_batch=None) -> list:
-        results = []
-        for k, item in enumerate(items):
-            results.append(function(item))
-            if on_result is not None:
-                on_result(k, results[-1])
-        return results
-
-
-def active_design_executor():
-    """The executor the designs run on: the active one of :mod:`regensus.studies.executor`.
-
-    Returns
-    -------
-    Executor
-    """
-    try:
-        from regensus.studies.executor import active_executor
-    except ImportError:  # the executor module is not there yet: run here
-        return _SerialExecutor()
-    return active_executor()
-
-
 def run_designs(task: Callable, items: list, store=None, seed: int = 0,
                 progress: Callable[[int, int], None] | None = None,
                 largest_batch: int | None = None) -> list:
@@ -235,6 +206,6 @@ def run_designs(task: Callable, items: list, store=None, seed: int = 0,
         if progress is not None:
             progress(done[0], len(items))
 
-    active_design_executor().map(task, [items[k] for k in todo], on_result=finished,
-                                 largest_batch=largest_batch)
+    active_executor().map(task, [items[k] for k in todo], on_result=finished,
+                          largest_batch=largest_batch)
     return results
