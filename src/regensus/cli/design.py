@@ -14,8 +14,8 @@ from __future__ import annotations
 import click
 
 from regensus import checks
-from regensus.cli.common import (MODEL_OPTION, common_options, models, not_given,
-                                 resume_option)
+from regensus.cli.common import (MODEL_OPTION, common_options, executor_options, models,
+                                 not_given, resume_option)
 from regensus.cli.usage import message
 
 __all__ = ["optimize", "sweep"]
@@ -186,15 +186,6 @@ def _parse_variations(ctx, texts) -> tuple:
     return check_variations(texts, fixed)
 
 
-def _with_executor(func):
-    """``--workers`` and ``--scheduler`` (the executor the designs run on), when the
-    command line offers them."""
-    from regensus.cli import common
-
-    decorator = getattr(common, "executor_options", None)
-    return func if decorator is None else decorator(func)
-
-
 # --------------------------------------------------------------------------------------------
 # sweep
 # --------------------------------------------------------------------------------------------
@@ -207,7 +198,7 @@ def _with_executor(func):
 @scenario_options
 @click.option("--quiet", is_flag=True, help="No progress line.")
 @common_options
-@_with_executor
+@executor_options
 @resume_option
 def sweep(ctx, model_name, variations, quiet, **scenario):
     """Evaluate every combination of the varied parameters on one scenario with every
@@ -363,7 +354,8 @@ def _write_sweep_files(out, result, base: dict, data: dict) -> str:
 @scenario_options
 @click.option("--quiet", is_flag=True, help="No progress line.")
 @common_options
-@_with_executor
+@executor_options
+@resume_option
 def optimize(ctx, model_name, variations, objectives, constraints, max_evaluations, quiet,
              **scenario):
     """Search the --vary ranges for the design of one model that is best for --objective,
@@ -462,7 +454,8 @@ def optimize_report(result, scenario, variations, objectives, constraints, seed)
     lines = [f"optimum of the {result.model} model on {scenario.description}: "
              f"{' and '.join(data['objectives'])}"
              + (f" subject to {', '.join(data['constraints'])} ({met})" if constraints else ""),
-             f"  {result.evaluations} evaluations (seed {seed}); best design "
+             f"  {result.evaluations} evaluations (seed {seed}); best design"
+             f"{' of the front in ' + data['objectives'][0] if len(objectives) == 2 else ''} "
              f"{_design_text(data['best']['parameters'])}"]
     best, base = data["best"]["figures"], data["baseline"]["figures"]
     width = max(map(len, best), default=0)
@@ -499,8 +492,10 @@ def _write_optimize_files(out, result, variations, data: dict) -> str:
     write_sweep_csv(out / "optimize_front.csv", front, keys,
                     f"Pareto front of {' and '.join(data['objectives'])} ({result.model} model)")
     x, y = (g.split(":", 1)[1] for g in data["objectives"])
-    fig = design_plots.plot_sweep_pareto(front, {result.model: front},
-                                         {result.model: result.baseline_figures}, x=x, y=y)
+    fig = design_plots.plot_sweep_pareto(
+        front, {result.model: front}, {result.model: result.baseline_figures}, x=x, y=y,
+        title=f"the front the optimizer found ({result.evaluations} evaluations, "
+              f"{result.model} model; star: the baseline)")
     save_figure(fig, out / "optimize_front.png")
     close(fig)
     return f"wrote optimize.json, optimize_front.csv and optimize_front.png to {out}"

@@ -227,7 +227,8 @@ def plot_sweep_heatmap(table, keys, logs=(False, False), baseline_values=None):
 
 
 def plot_sweep_pareto(table, fronts, baseline=None, x="harvested_power_w",
-                      y="weighted_acceleration_rms_m_per_s2"):
+                      y="weighted_acceleration_rms_m_per_s2",
+                      title="designs and their Pareto front (each model's own values)"):
     """Every design as a point of `x` against `y`, each model's Pareto front connected
     and its baseline a star.
 
@@ -242,6 +243,8 @@ def plot_sweep_pareto(table, fronts, baseline=None, x="harvested_power_w",
         Model -> figures of the unmodified parameters.
     x, y : str, optional
         The figures on the axes; default harvested power (x) and Wk-weighted acceleration.
+    title : str, optional
+        The plot's title; default says what a sweep's plot shows.
 
     Returns
     -------
@@ -270,6 +273,6 @@ def plot_sweep_pareto(table, fronts, baseline=None, x="harvested_power_w",
     ax.set_ylabel(FIGURE_LABELS.get(y, y))
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(fontsize=8, loc="best")
-    ax.set_title("designs and their Pareto front (each model's own values)", fontsize=10)
+    ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return fig
