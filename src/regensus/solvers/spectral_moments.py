@@ -229,9 +229,14 @@ def input_columns(frequency_hz, inputs, weights, weighting_squared) -> InputColu
 
 
 def _weighted_gram(a: np.ndarray, weights: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``sum_columns weights a b^H`` by one zgemm, no conjugated copy: zgemm gives
-    ``conj(b) (weights a)^T``, its transpose (``a.T`` is ``a``'s memory in Fortran order)."""
-    return zgemm(1.0, b.T, (a * weights).T, trans_a=2).T
+    """``sum_columns weights a b^H``."""
+    return _gram(a * weights, b)
+
+
+def _gram(weighted_a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``weighted_a b^H`` by one zgemm, no conjugated copy: zgemm gives
+    ``conj(b) weighted_a^T``, its transpose (``b.T`` is ``b``'s memory in Fortran order)."""
+    return zgemm(1.0, b.T, weighted_a.T, trans_a=2).T
 
 
 def _state_amplitudes(plan: MomentPlan, columns: InputColumns) -> np.ndarray:
@@ -243,7 +248,8 @@ def _state_amplitudes(plan: MomentPlan, columns: InputColumns) -> np.ndarray:
         # wheels' [Y; i w Y] (one BLAS thread, see expected_merit_grid), one division.
         drive = np.concatenate([drive_y, drive_rate], axis=1)
         jw = 2j * np.pi * columns.frequency_hz
-        return np.divide(drive @ columns.y[:2 * nc], jw - lam[:, None])
+        state = drive @ columns.y[:2 * nc]
+        return np.divide(state, np.subtract(jw, lam[:, None]), out=state)
     response = harmonic_response(plan.model, columns.frequency_hz, columns.y[:nc].T)
     return np.ascontiguousarray(response.extended_amplitudes()[:, :plan.model.n_states].T)
 
@@ -267,8 +273,8 @@ def column_moments(plan: MomentPlan, columns: InputColumns) -> Moments:
     """
     state = _state_amplitudes(plan, columns)
     # sum c z z^H by blocks, z = [state; y]: the y block is the columns' own.
-    s_ss = _weighted_gram(state, columns.weights, state)
-    s_sy = _weighted_gram(state, columns.weights, columns.y)
+    weighted_state = state * columns.weights
+    s_ss, s_sy = _gram(weighted_state, state), _gram(weighted_state, columns.y)
     sigma_z = np.block([[s_ss, s_sy], [s_sy.conj().T, columns.sigma_y]])
     cov = np.real(plan.basis @ sigma_z @ plan.basis.conj().T)
     mean_square = np.einsum("ks,st,kt->k", plan.rows, cov, plan.rows)
