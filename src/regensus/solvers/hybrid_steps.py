@@ -1,0 +1,241 @@
+"""One mode of the hybrid simulator inside a step: its exact step map, the exact state at
+any instant inside the step (modal form), its guards, and the bracketing of their events.
+
+Used by :mod:`regensus.solvers.hybrid`; see there for the method.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from regensus.model.clutch import ClutchModel
+from regensus.solvers.lti import DiscreteFOH
+
+__all__ = ["ModeStep", "bracket_event", "first_due"]
+
+# Eigenvector condition number above which the in-step evaluation uses the matrix exponential.
+_MODAL_CONDITION = 1e8
+
+
+def _phi(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(e^z - 1) / z`` and ``(e^z - 1 - z) / z^2``, by series where they cancel."""
+    small = np.abs(z) < 0.05
+    zs = np.where(small, 1.0, z)
+    e = np.expm1(zs)
+    p1 = np.where(small, 1 + z / 2 + z ** 2 / 6 + z ** 3 / 24 + z ** 4 / 120, e / zs)
+    p2 = np.where(small, 0.5 + z / 6 + z ** 2 / 24 + z ** 3 / 120 + z ** 4 / 720,
+                  (e - zs) / zs ** 2)
+    return p1, p2
+
+
+class ModeStep:
+    """One mode's exact step map, in-step evaluation, guards and moment sums.
+
+    Parameters
+    ----------
+    clutch : ClutchModel
+        The model.
+    key : tuple of int
+        The mode (one state per corner).
+    step_s : float
+        The sample step [s].
+
+    Attributes
+    ----------
+    disc : DiscreteFOH
+        The exact step map over one full step.
+    forms : dict of str to ndarray
+        The energy account's power forms on ``[z; u; d]``.
+    moment, window_moment : ndarray
+        Sums of ``w w^T`` over the full steps taken in this mode (whole run, window).
+    fastest_hz : float
+        The fastest oscillating mode's frequency [Hz].
+    """
+
+    def __init__(self, clutch: ClutchModel, key: tuple, step_s: float) -> None:
+        self.mode = mode = clutch.mode(key)
+        self.key = key
+        self.disc = DiscreteFOH.from_continuous(mode.A, mode.B, step_s, method="blocked")
+        self.forms = {k: Q for k, Q in clutch.mode_forms(key).items() if k != "stored_energy"}
+        nz, m = mode.n_states, mode.B.shape[1]
+        self.size = nz + 2 * m
+        self.guard_rows = np.array([g.row for g in mode.guards]).reshape(-1, nz + m)
+        self.guard_rates = np.array([g.rate_row for g in mode.guards]).reshape(-1, nz + 2 * m)
+        self.moment = np.zeros((self.size, self.size))
+        self.window_moment = np.zeros((self.size, self.size))
+        self.steps = 0
+        self.window_steps = 0
+        mu, V = np.linalg.eig(mode.A)
+        cond = np.linalg.cond(V / np.linalg.norm(V, axis=0)) if np.all(np.isfinite(V)) else math.inf
+        self.modal = cond < _MODAL_CONDITION
+        if self.modal:
+            self.mu, self.V = mu, V
+            self.Vinv = np.linalg.inv(V)
+            self.Bm = self.Vinv @ mode.B
+        self.fastest_hz = float(np.max(np.abs(mu.imag))) / (2 * math.pi)
+
+    def state_at(self, z: np.ndarray, u: np.ndarray, d: np.ndarray, tau: float) -> np.ndarray:
+        """The exact state ``tau`` after `z` under the input ``u + t d``.
+
+        Parameters
+        ----------
+        z : ndarray
+            The mode's state at the start.
+        u, d : ndarray
+            Input at the start and its slope [per s].
+        tau : float
+            Time after the start [s].
+
+        Returns
+        -------
+        ndarray
+        """
+        if tau <= 0.0:
+            return z
+        if not self.modal:
+            sub = DiscreteFOH.from_continuous(self.mode.A, self.mode.B, tau, method="blocked")
+            return sub.phi @ z + sub.gamma_u @ u + sub.gamma_d @ d
+        x = self.mu * tau
+        p1, p2 = _phi(x)
+        xi = np.exp(x) * (self.Vinv @ z) + tau * p1 * (self.Bm @ u) + tau ** 2 * p2 * (self.Bm @ d)
+        return (self.V @ xi).real
+
+    def guard_value(self, j: int, z, u, d, tau: float) -> float:
+        """Guard `j` at ``tau`` after the start (arguments as :meth:`state_at`).
+
+        Parameters
+        ----------
+        j : int
+            The guard's position in the mode's guards.
+        z, u, d, tau
+            As in :meth:`state_at`.
+
+        Returns
+        -------
+        float
+        """
+        nz = self.mode.n_states
+        row = self.guard_rows[j]
+        return float(row[:nz] @ self.state_at(z, u, d, tau) + row[nz:] @ (u + tau * d))
+
+    def guard_rate(self, j: int, z, u, d, tau: float) -> float:
+        """The time derivative of guard `j` at ``tau`` after the start.
+
+        Parameters
+        ----------
+        j, z, u, d, tau
+            As in :meth:`guard_value`.
+
+        Returns
+        -------
+        float
+        """
+        return float(self.guard_rates[j] @ np.r_[self.state_at(z, u, d, tau), u + tau * d, d])
+
+
+def bracket_event(f, a: float, fa: float, b: float, fb: float, tol: float) -> tuple[float, float]:
+    """``[a, b]`` with ``f(a) <= 0 < f(b)`` and ``b - a <= tol``: Illinois steps, and a
+    bisection whenever they stall.
+
+    Parameters
+    ----------
+    f : callable
+        The function of time [s].
+    a, b : float
+        The interval to start from [s].
+    fa, fb : float
+        ``f(a) <= 0`` and ``f(b) > 0``.
+    tol : float
+        Width to reach [s].
+
+    Returns
+    -------
+    tuple of float
+    """
+    side = 0
+    while b - a > tol:
+        width = b - a
+        c = (a * fb - b * fa) / (fb - fa) if fb != fa else 0.5 * (a + b)
+        c = min(max(c, a + 0.25 * tol), b - 0.25 * tol)
+        fc = f(c)
+        if fc > 0:
+            b, fb = c, fc
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        else:
+            a, fa = c, fc
+            if side == -1:
+                fb *= 0.5
+            side = -1
+        if b - a > 0.5 * width:  # stalled: one bisection, then a straddle of the estimate
+            c = 0.5 * (a + b)
+            fc = f(c)
+            if fc > 0:
+                b, fb = c, fc
+            else:
+                a, fa = c, fc
+            side = 0
+    return a, b
+
+
+def _rate_root(f, a: float, fa: float, b: float, fb: float, tol: float) -> float:
+    """Where a rate going from positive (at a) to negative (at b) is zero."""
+    lo, hi = bracket_event(lambda t: -f(t), a, -fa, b, -fb, tol)
+    return 0.5 * (lo + hi)
+
+
+def first_due(ms: ModeStep, z, ua, z1, u1, d, rem: float, tol: float):
+    """The earliest guard of `ms` due inside the part step ``[0, rem]`` and the end of the
+    interval of width <= `tol` its event is bracketed in, or None.
+
+    A guard is due when it is positive at the end, or when its rate falls through zero
+    inside and the guard is positive there (an engagement and a release inside one step).
+
+    Parameters
+    ----------
+    ms : ModeStep
+        The mode.
+    z, ua : ndarray
+        State and input at the start.
+    z1, u1 : ndarray
+        State and input at the end.
+    d : ndarray
+        The input's slope.
+    rem : float
+        The part step's length [s].
+    tol : float
+        The event tolerance [s].
+
+    Returns
+    -------
+    tuple of (int, float) or None
+        The guard's position and the end of its bracket [s from the start].
+    """
+    if not ms.guard_rows.size:
+        return None
+    w0, w1 = np.concatenate((z, ua)), np.concatenate((z1, u1))
+    v0, v1 = ms.guard_rows @ w0, ms.guard_rows @ w1
+    r0, r1 = ms.guard_rates @ np.concatenate((w0, d)), ms.guard_rates @ np.concatenate((w1, d))
+    best = None
+    for j in range(v0.size):
+        if v0[j] > 0:
+            continue  # rounding-small and falling (the mode was chosen so): not a new event
+        if v1[j] > 0:
+            top, f_top = rem, v1[j]
+        elif r0[j] > 0 and r1[j] < 0:  # a maximum inside the step: does it reach zero?
+            tm = _rate_root(lambda t: ms.guard_rate(j, z, ua, d, t), 0.0, r0[j], rem, r1[j], tol)
+            top, f_top = tm, ms.guard_value(j, z, ua, d, tm)
+            if f_top <= 0:
+                continue
+        else:
+            continue
+        if best is not None and top > best[1] and ms.guard_value(j, z, ua, d, best[1]) <= 0:
+            continue  # not due before the earliest event found
+        a, b = bracket_event(lambda t: ms.guard_value(j, z, ua, d, t), 0.0, min(v0[j], 0.0), top,
+                        f_top, tol)
+        if best is None or b < best[1]:
+            best = (j, b)
+    return best
