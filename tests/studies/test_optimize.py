@@ -128,3 +128,28 @@ def test_every_evaluation_is_counted_and_the_baseline_is_the_first():
     assert result.evaluations == len(calls) and 45 < len(calls) <= 50
     assert calls[0].harvester.generator_constant_v_s_per_rad == 0.018
     assert np.isfinite(result.best_figures["harvested_power_w"])
+
+
+def test_an_interrupted_optimization_replays_its_saved_batches(tmp_path):
+    from regensus.studies.pieces import RealizationStore
+
+    def run(progress=None):
+        with _local(1):
+            return optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
+                            max_evaluations=61, progress=progress,
+                            store=RealizationStore(tmp_path / "p", {"request": "test"}))
+
+    def stop(done: int, _total: int) -> None:
+        if done >= 30:  # Ctrl-C in the second population
+            raise KeyboardInterrupt
+
+    whole = optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
+                     max_evaluations=61)
+    with pytest.raises(KeyboardInterrupt):
+        run(stop)
+    saved = sorted(p.name for p in (tmp_path / "p").glob("run-*"))
+    assert saved[:2] == ["run-1", "run-2"]  # the baseline and the first population kept
+    seen = []
+    resumed = run(lambda done, total: seen.append(done))
+    assert resumed.to_dict() == whole.to_dict()
+    assert seen[:2] == [1, 21]  # the saved baseline, then the saved population at once

@@ -163,6 +163,8 @@ class Scenario:
         from regensus.solvers.weighting import MIN_SAMPLES_PER_BAND_LIMIT_PERIOD, weighting
 
         drive = DriveSpec(cycle=self.cycle, step_s=self.step_s)  # loads and checks the cycle
+        # The cycle travels loaded, so a cluster's workers need no access to its file.
+        _set(self, "_cycle_data", drive.driving_cycle())
         MonteCarloSpec(self.realizations, self.seed, self.confidence, workers=1)
         _set(self, "realizations", int(self.realizations))
         step = DEFAULT_CYCLE_STEP_S if drive.step_s is None else drive.step_s
@@ -171,6 +173,17 @@ class Scenario:
             raise checks.invalid("step_s", step, f"must be at most {coarsest:g} s for the "
                                  f"simulated figures of merit (the ISO 2631-1 Wk filter needs "
                                  f"it)")
+
+    def drive_spec(self):
+        """The cycle's drive, its data loaded once (cycle scenarios).
+
+        Returns
+        -------
+        DriveSpec
+        """
+        from regensus.studies.specs import DriveSpec
+
+        return DriveSpec(cycle=self._cycle_data, step_s=self.step_s)
 
     def road_spec(self):
         """The random road (random and cycle scenarios).
@@ -261,9 +274,9 @@ class Scenario:
     def _cycle_figures(self, parameters: ParameterSet, names: tuple) -> dict:
         from regensus.studies.cycle import cycle_study
         from regensus.studies.pieces import realization_store
-        from regensus.studies.specs import DriveSpec, MonteCarloSpec
+        from regensus.studies.specs import MonteCarloSpec
 
-        drive = DriveSpec(cycle=self.cycle, step_s=self.step_s)
+        drive = self.drive_spec()
         runs = MonteCarloSpec(self.realizations, self.seed, self.confidence, workers=1)
         # No store inside a design: the design as a whole is the piece a sweep saves.
         with realization_store(None):
@@ -303,10 +316,8 @@ def evaluation_samples(scenario: Scenario, models, parameters: ParameterSet) -> 
         per_corner = _EXACT_SAMPLES_PER_CORNER[scenario.kind]
         return sum(per_corner * _CORNERS[name] for name in names)
     from regensus.studies.drive import DriveSetup, build_models
-    from regensus.studies.specs import DriveSpec
 
-    setup = DriveSetup(scenario.road_spec(), [DriveSpec(cycle=scenario.cycle,
-                                                        step_s=scenario.step_s)],
+    setup = DriveSetup(scenario.road_spec(), [scenario.drive_spec()],
                        build_models(names, parameters), parameters)
     return int(setup.work(scenario.realizations, 1).total_samples)
 
