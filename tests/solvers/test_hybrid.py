@@ -133,6 +133,8 @@ class Reference:
                     sdd = self.S[c] @ self.accelerations(y, self.inputs(t), key)
                     return self.J * s * sdd / self.r + self.k * y[2 * n + c]
                 out.append((c, FREE, torque, -1))
+                turned = -s if self.transmission == "motion-rectifier" else STOPPED
+                out.append((c, turned, lambda t, y, s=s, drive=drive: s * drive(t, y), -1))
             elif s == FREE:
                 for sigma in ((ENGAGED,) if self.transmission == "one-way-clutch"
                               else (ENGAGED, REVERSE)):
@@ -272,3 +274,143 @@ def test_motion_rectifier_never_freed_is_the_linear_model():
     assert ours.mean_total_power_w == pytest.approx(linear.mean_total_power_w, rel=1e-9)
     np.testing.assert_allclose(ours.series["stroke_Q_m"], linear.series["stroke_Q_m"], rtol=0,
                                atol=1e-9 * np.abs(linear.series["stroke_Q_m"]).max())
+
+
+def _rectifier_bench() -> ParameterSet:
+    """A quarter car whose stroke is the road: a body of 1e6 kg on a 40 N/m spring, a
+    2.5 kg wheel on a 1e8 N/m, critically damped tyre; no shock or loss damper; the
+    harvester with every inertia at its least and no inductance to speak of (0.1 uH)."""
+    return ParameterSet().with_assignments([
+        "vehicle.body_mass_kg=1e6", "vehicle.wheel_mass_kg=2.5", "vehicle.tyre_stiffness_n_per_m=1e8",
+        "vehicle.tyre_damping_n_s_per_m=31623", "vehicle.suspension_stiffness_n_per_m=40",
+        "vehicle.shock_damping_n_s_per_m=0", "harvester.loss_damping_n_s_per_m=0",
+        "harvester.coil_inductance_h=1e-7", "harvester.top_plate_mass_kg=1e-3",
+        "harvester.arm_inertia_kg_m2=1e-10", "harvester.flywheel_inertia_kg_m2=1e-10",
+        "harvester.carrier_inertia_kg_m2=1e-10", "harvester.planet_inertia_kg_m2=1e-10",
+        "harvester.planet_gear_mass_kg=1e-5", "harvester.sun_inertia_kg_m2=1e-10",
+        "harvester.generator_inertia_kg_m2=1e-10"])
+
+
+def test_one_way_clutch_without_output_inertia_is_a_half_wave_rectified_damper():
+    """J_out -> 0 (1e-7 kg m^2) and L_e -> 0: engaged, I = kappa s' / (R + R_e) and the clutch
+    torque k i I is >= 0 exactly while s' >= 0; free, the output stops at once. With the
+    stroke driven kinematically, s = Y sin(w t), the harvested power is R_e I^2 on the
+    compression half-waves only: mean R_e kappa^2 (Y w)^2 / (4 (R + R_e)^2), half the linear
+    model's, while the motion rectifier harvests both half-waves, as the linear model does."""
+    model = build_model("quarter", _rectifier_bench())
+    d = model.harvester.derived()
+    step, f, Y = 1e-3, 2.0, 0.01
+    w = 2 * math.pi * f
+    t = step * np.arange(1626)
+    u = np.column_stack([Y * np.sin(w * t), Y * w * np.cos(w * t)])
+    closed = (model.harvester.load_resistance_ohm * d.kappa_v_s_per_m ** 2 * (Y * w) ** 2
+              / (4 * d.total_resistance_ohm ** 2))
+    # Two whole periods from a zero of s' (t = 5 T / 4), after the start-up; the piecewise-
+    # linear input and the tyre shift the stroke by about half a step: a 1e-4 effect.
+    one_way = simulate_hybrid(model, u, step, "one-way-clutch", averaging_start_s=0.625)
+    rectifier = simulate_hybrid(model, u, step, "motion-rectifier", averaging_start_s=0.625)
+    assert one_way.mean_total_power_w == pytest.approx(closed, rel=1e-4)
+    assert rectifier.mean_total_power_w == pytest.approx(2 * closed, rel=1e-4)
+    assert one_way.engaged_fraction["Q"] == pytest.approx(0.5, abs=1e-4)
+
+
+@pytest.mark.parametrize("transmission", ["one-way-clutch", "motion-rectifier"])
+def test_output_speed_is_never_negative(transmission):
+    """On a rough input, and with a coil (1 H, 0.2 ohm in all) that makes the coasting
+    output an oscillator (damping ratio 0.04) that would turn it backwards: the one-way
+    clutch's output stops instead, the motion rectifier's is driven the other way."""
+    oscillator = ["harvester.coil_inductance_h=1", "harvester.coil_resistance_ohm=0.1",
+                  "harvester.load_resistance_ohm=0.1", "harvester.flywheel_inertia_kg_m2=1e-3"]
+    for assignments in ([], oscillator):
+        model = build_model("half", ParameterSet().with_assignments(assignments))
+        result = simulate_hybrid(model, random_inputs(model, 2e-3, 1.5, seed=9, amplitude_m=0.01),
+                                 2e-3, transmission)
+        for c in model.corner_names:
+            assert result.series[f"output_speed_{c}_rad_per_s"].min() >= 0.0
+        assert result.energy.relative_imbalance < 1e-9
+        if assignments and transmission == "one-way-clutch":
+            assert any(e[3] == "stopped" for e in result.events)
+
+
+def test_an_engagement_and_a_release_inside_one_step_are_both_found():
+    """A deliberately hard input: the coasting flywheel's speed omega_0 is set so that the
+    stroke's driven speed s'/r barely overtakes it once, for some 50 us, inside one 2 ms
+    step: the guard is negative at both ends of the step. Found from the guard's rate."""
+    model = build_model("quarter")
+    step, f, Y, duration = 2e-3, 8.0, 0.01, 0.25
+    coarse_t = step * np.arange(int(round(duration / step)) + 1)
+    u = np.column_stack([Y * np.sin(2 * math.pi * f * coarse_t),
+                         Y * 2 * math.pi * f * np.cos(2 * math.pi * f * coarse_t)])
+    fine = step / 40
+    fine_t = fine * np.arange(int(round(duration / fine)) + 1)
+    u_fine = np.column_stack([np.interp(fine_t, coarse_t, col) for col in u.T])
+    # Free, the input side moves as if the output were not there and omega is omega_0 times
+    # a free decay: the omega_0 at which s'/r just touches omega is a maximum of their ratio.
+    sim = HybridSimulator(model, fine, "one-way-clutch")
+    x0 = np.zeros(sim.clutch.n_full)
+    x0[sim.clutch.omega_index[0]] = 1e3  # never caught up with
+    free = sim.run(u_fine, x0=x0)
+    ratio = (free.series["stroke_rate_Q_m_per_s"] / model.harvester.equivalent_radius_m
+             / (free.series["output_speed_Q_rad_per_s"] / 1e3))
+    x0[sim.clutch.omega_index[0]] = ratio.max() * (1 - 3e-6)
+    ours = simulate_hybrid(model, u, step, "one-way-clutch", x0=x0)
+    (t_on, _, _, on), (t_off, _, _, off) = ours.events[:2]
+    assert (on, off) == ("engaged", "free")
+    assert int(t_on // step) == int(t_off // step) and t_off - t_on > 100 * ours.step_s * 1e-9
+    reference = Reference(model, "one-way-clutch", step, u)
+    y0 = np.zeros(2 * model.n_dofs + 3)
+    y0[:x0.size] = x0
+    harvested, events = reference.run((FREE,), y0=y0, max_step=step / 20)
+    np.testing.assert_allclose([t_on, t_off], [e[0] for e in events[:2]], atol=5e-6)
+    assert ours.harvested_j["Q"] == pytest.approx(harvested[0], rel=1e-5)
+    assert ours.energy.relative_imbalance < 1e-9
+
+
+def test_energy_account_closes_and_its_terms_are_the_motion_s():
+    """Full model, one-way clutch, a rough 2 s: the account closes to 1e-9; the harvested
+    term is the quadrature of R_e I^2; every dissipation is >= 0; the clutch impacts are
+    rounding-small (engagement at matched speeds)."""
+    model = build_model("full")
+    step = 1e-3
+    result = simulate_hybrid(model, random_inputs(model, step, 2.0, seed=2, amplitude_m=0.008),
+                             step, "one-way-clutch")
+    e = result.energy
+    assert e.relative_imbalance < 1e-9
+    for term in (e.tyre_damping_j, e.shock_damping_j, e.loss_damping_j, e.coil_resistance_j):
+        assert term > 0
+    assert abs(e.clutch_impact_j) < 1e-9 * e.road_work_j
+    power = result.series["total_harvested_power_w"]
+    assert e.harvested_j == pytest.approx(scipy.integrate.trapezoid(power, dx=step), rel=2e-3)
+    assert e.harvested_j == pytest.approx(sum(result.harvested_j.values()), rel=1e-12)
+    for c in model.corner_names:
+        state = result.series[f"state_{c}"]
+        assert 0 < result.engaged_fraction[c] < 1
+        assert result.engaged_fraction[c] == pytest.approx(np.mean(state[:-1] == ENGAGED), abs=0.02)
+
+
+def test_a_step_too_coarse_for_the_events_is_warned_about_with_the_numbers():
+    model = build_model("quarter")
+    coarse = HybridSimulator(model, 0.01, "one-way-clutch")
+    (warning,) = coarse.warnings
+    # The fastest mode is the wheel hop with the output side free: the wheel carries only
+    # the input side (3.9 kg, not Eq. (3)'s 13.1 kg), 9.33 Hz instead of 8.61 Hz.
+    assert warning == ("step_s = 0.01 s: too coarse to resolve the clutch events of the quarter "
+                       "model: its fastest mode (9.328 Hz) gets 10.7 samples per period, and at "
+                       "least 20 are needed (a step of at most 0.00536 s)")
+    assert HybridSimulator(model, 1e-3, "one-way-clutch").warnings == ()
+    result = coarse.run(sine_inputs(model, 0.01, 1.0))
+    assert result.warnings[0] == warning
+
+
+def test_bad_input_is_refused_in_one_line():
+    model = build_model("quarter")
+    with pytest.raises(ParameterError, match=r"^transmission = 'clutch': must be one of linear, "
+                                             r"one-way-clutch, motion-rectifier"):
+        HybridSimulator(model, 1e-3, "clutch")
+    sim = HybridSimulator(model, 1e-3, "one-way-clutch")
+    with pytest.raises(ValueError, match=r"^inputs = .*must be finite, of shape \(N >= 2, 2\)"):
+        sim.run(np.zeros((10, 4)))
+    with pytest.raises(ValueError, match=r"^x0 output speeds = .*must be >= 0"):
+        sim.run(np.zeros((10, 2)), x0=[0, 0, 0, 0, 0, -1.0])
+    with pytest.raises(ValueError, match=r"^step_s = .*must be given"):
+        simulate_hybrid(model, np.zeros((10, 2)))

@@ -27,7 +27,8 @@ EMF is ``sigma kappa s'``. A state of all corners is a *mode*, linear in
 ``z = [q; q'; I; omega of the free corners]``; its guards are the linear functions of
 ``(z, u)`` whose sign change switches it: an engaged clutch frees when ``T`` would become
 negative, a free one engages when its driven speed ``sigma s' / r`` reaches ``omega`` from
-below, a coasting output stops when ``omega`` reaches 0. Every mode shares the full vector
+below, a coasting output stops when ``omega`` reaches 0, and a driven one that reaches 0
+as the stroke turns passes to the rectifier's other clutch or to the backstop. Every mode shares the full vector
 ``X = [q; q'; I; omega]`` (``omega = sigma s' / r`` when engaged, 0 when stopped), on which
 the energy forms are defined. docs/model.md, "The harvester as built: one-way clutch",
 states each choice.
@@ -122,7 +123,9 @@ class Guard:
         The corner's state after the switch.
     kind : str
         ``"release"`` (the clutch torque would become negative), ``"engage"`` (the driven
-        speed reaches the output's) or ``"stop"`` (the coasting output reaches 0).
+        speed reaches the output's), ``"stop"`` (the coasting output reaches 0) or ``"turn"``
+        (the driven output reaches 0 as the stroke turns: the motion rectifier's other
+        clutch, or the one-way clutch's backstop, takes over).
     row : ndarray, shape (n_z + m,)
         Value ``row[:n_z] @ z + row[n_z:] @ u`` (positive: the switch is due) [rad/s or N m].
     rate_row : ndarray, shape (n_z + 2 m,)
@@ -314,6 +317,10 @@ class ClutchModel:
                 row = -sp.output_inertia_kg_m2 * accel
                 row[2 * n + c] -= sp.torque_constant_n_m_per_a
                 guards.append((c, FREE, "release", row))
+                # The driven output reaching 0 as the stroke turns: the other clutch (motion
+                # rectifier) or the backstop (one-way clutch) takes over, omega >= 0.
+                other = -state if REVERSE in self.states else STOPPED
+                guards.append((c, other, "turn", np.r_[-state * drive, np.zeros(2 * nc)]))
             elif state == FREE:
                 for sigma in (s for s in (ENGAGED, REVERSE) if s in self.states):
                     guards.append((c, sigma, "engage", np.r_[sigma * drive - omega, np.zeros(2 * nc)]))
