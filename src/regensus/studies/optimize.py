@@ -59,6 +59,8 @@ _INVALID = 1e16
 _MAX_VIOLATION = 1e3
 # Share of the budget for differential evolution; the rest refines its best by compass search.
 _DE_SHARE = 0.75
+# The fractions of its step a compass round tries along each axis.
+_COMPASS_SCALES = (1.0, 0.5, 0.25)
 
 
 @dataclass(frozen=True)
@@ -373,31 +375,38 @@ def _differential_evolution(objective: Objective, constraints: tuple, records: _
 
 
 def _compass(records: _Records, energy: Callable[[int], float], best: int, bounds: list) -> int:
-    """A compass search from record `best`: each step tries the point a step either way along
-    every axis (clipped to the bounds, so an optimum on a bound is reached exactly), all at
-    once through the executor; it moves to the best better one, else halves the step, until
-    the budget is spent or the steps are below 1e-9 of the ranges."""
+    """A compass search from record `best`: each round tries the points 1, 1/2 and 1/4 of a
+    step either way along every axis (clipped to the bounds, so an optimum on a bound is
+    reached exactly), all in one batch through the executor (few rounds: each costs the
+    executor's start); it moves to the best better one, its step twice the one that got
+    there, else cuts the step by 8, until the budget is spent or the steps are below 1e-9 of
+    the ranges."""
     low, high = (np.array(side, dtype=float) for side in zip(*bounds))
     step = (high - low) / 10
     while (records.budget - records.count >= 2 * len(bounds)
            and np.any(step > 1e-9 * (high - low))):
         x = records.points[best]
-        candidates = []
-        for i in range(len(bounds)):
-            for sign in (1.0, -1.0):
-                y = x.copy()
-                y[i] = min(max(x[i] + sign * step[i], low[i]), high[i])
-                if not np.array_equal(y, x) and not any(np.array_equal(y, c) for c in candidates):
-                    candidates.append(y)
+        candidates, scales = [], []
+        for scale in _COMPASS_SCALES:
+            for i in range(len(bounds)):
+                for sign in (1.0, -1.0):
+                    y = x.copy()
+                    y[i] = min(max(x[i] + sign * scale * step[i], low[i]), high[i])
+                    if not (np.array_equal(y, x) or any(np.array_equal(y, c) for c in candidates)):
+                        candidates.append(y)
+                        scales.append(scale)
+        room = records.budget - records.count
+        candidates, scales = candidates[:room], scales[:room]
         if not candidates:
             break
         first = records.count
         records.evaluate(candidates)
-        k = first + int(np.argmin([energy(j) for j in range(first, records.count)]))
-        if energy(k) < energy(best):
-            best = k
+        k = int(np.argmin([energy(j) for j in range(first, records.count)]))
+        if energy(first + k) < energy(best):
+            best = first + k
+            step = np.minimum(step * 2 * scales[k], (high - low) / 10)
         else:
-            step = step / 2
+            step = step / 8
     return best
 
 
