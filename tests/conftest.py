@@ -62,3 +62,22 @@ def slow_clock(monkeypatch):
             return 100.0 * next(ticks)
 
     monkeypatch.setattr(regensus.cli.progress, "time", Clock)
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """The address of a Dask cluster of 2 worker processes, 1 thread each, on this machine:
+    started once for the whole run (it takes a few seconds) and shared by every test that
+    sends work to a cluster."""
+    import logging
+
+    from distributed import LocalCluster
+
+    logging.getLogger("distributed").setLevel(logging.CRITICAL)  # workers' chatter
+    # ":0": its HTTP server on a free port (None still takes 8787, warning when it is busy)
+    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                           dashboard_address=":0")
+    try:
+        yield cluster.scheduler_address
+    finally:
+        cluster.close()

@@ -251,8 +251,14 @@ class LocalExecutor(Executor):
             for future in as_completed(futures):
                 yield from future.result()
         except BaseException:  # GeneratorExit too: the caller stopped (an error in on_result)
-            pool.shutdown(wait=False, cancel_futures=True)
-            _stop_processes([p for p in multiprocessing.active_children() if p not in before])
+            def started() -> list:
+                return [p for p in multiprocessing.active_children() if p not in before]
+
+            _stop_processes(started())  # not waiting for the tasks under way to end
+            # The pool's manager thread may replace a stopped worker meanwhile: shut down and
+            # waited for (quick, its workers are gone), it ends them all and starts no other.
+            pool.shutdown(wait=True, cancel_futures=True)
+            _stop_processes(started())
             raise
         pool.shutdown(wait=True)
 
