@@ -35,8 +35,8 @@ USAGE_ERRORS = [
     (["freq", "--fmin"], "--fmin = (not given): must be followed by a value (see 'regensus freq --help')"),
     (["params", "--json=1"],
      "--json = (a value): must be given without a value (a flag) (see 'regensus params --help')"),
-    (["bogus"], "command = 'bogus': must be one of calibrate, cycle, figure, freq, params, "
-                "reproduce, rerun, road, sine (see 'regensus --help')"),
+    (["bogus"], "command = 'bogus': must be one of calibrate, cycle, figure, freq, optimize, "
+                "params, reproduce, rerun, road, sine, sweep (see 'regensus --help')"),
     (["freq", "--fmnx", "3"], "option = '--fmnx': must be an option of 'regensus freq'; did you "
                               "mean --fmin or --fmax? (see 'regensus freq --help')"),
     (["params", "extra"], "argument = 'extra': must not be given ('regensus params' takes no "
@@ -112,7 +112,7 @@ def test_model_choices_come_from_the_model_layer():
                 seen += 1
                 choices = tuple(param.type.choices)
                 assert choices in (MODEL_NAMES, MODEL_NAMES + ("all",)), name
-    assert seen == 5  # freq, calibrate, sine, road, cycle
+    assert seen == 7  # freq, calibrate, sine, road, cycle, sweep, optimize
 
 
 def test_help_does_not_import_the_plotting_or_solver_stack():

@@ -330,7 +330,8 @@ def _write_sweep_files(out, result, base: dict, data: dict) -> str:
         save_figure(fig, out / name)
         close(fig)
         written.append(name)
-    return f"wrote {', '.join(written[:-1])} and {written[-1]} to {out}"
+    note = " (three or more varied keys: the Pareto scatter only)" if len(keys) > 2 else ""
+    return f"wrote {', '.join(written[:-1])} and {written[-1]} to {out}{note}"
 
 
 # --------------------------------------------------------------------------------------------
