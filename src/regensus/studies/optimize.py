@@ -49,7 +49,7 @@ __all__ = ["DEFAULT_MAX_EVALUATIONS", "DEFAULT_POPULATION_PER_VARIABLE", "Constr
 DEFAULT_MAX_EVALUATIONS = 1000
 
 #: Differential evolution's population per varied parameter (SciPy's ``popsize``); NSGA-II's
-#: population is 4 times that per parameter, at least 20.
+#: is twice that per parameter, at least 20.
 DEFAULT_POPULATION_PER_VARIABLE = 10
 
 # Penalties (energies to minimize): an infeasible design is at least _INFEASIBLE, one whose
@@ -280,8 +280,8 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
         ``progress(done, total)`` in evaluations, ``total = max_evaluations``.
     max_evaluations : int, optional
         Budget of model evaluations, the baseline included; default 1000. It must cover the
-        baseline and one population (10 per varied parameter for one objective; 4 times
-        that, at least 20, for two).
+        baseline and one population (10 per varied parameter for one objective; twice that,
+        at least 20, for two).
     store : RealizationStore, optional
         Where each batch of evaluations is saved as it finishes; default the active store.
 
@@ -346,7 +346,7 @@ def _objectives(objectives) -> tuple:
 def _population(variables: int, objectives: int) -> int:
     if objectives == 1:
         return DEFAULT_POPULATION_PER_VARIABLE * variables
-    return max(20, 4 * DEFAULT_POPULATION_PER_VARIABLE * variables // 2)
+    return max(20, 2 * DEFAULT_POPULATION_PER_VARIABLE * variables)
 
 
 def _differential_evolution(objective: Objective, constraints: tuple, records: _Records,

@@ -49,6 +49,20 @@ class Variation:
     values: tuple
     log: bool = False
 
+    def __post_init__(self) -> None:
+        split_dotted(self.key, name="--vary")
+        values = tuple(checks.finite(f"{self.key} value", v, ParameterError) + 0.0
+                       for v in (self.values if isinstance(self.values, (tuple, list))
+                                 else (self.values,)))
+        if not values or len(set(values)) != len(values):
+            raise checks.invalid("--vary", self.key, "must have distinct values, at least one",
+                                 ParameterError)
+        if self.log and min(values) <= 0:
+            raise checks.invalid("--vary", self.key, "must have values > 0 for a log range",
+                                 ParameterError)
+        object.__setattr__(self, "values", values)
+        object.__setattr__(self, "log", bool(self.log))
+
     @classmethod
     def from_text(cls, text: str) -> Variation:
         """Read ``section.key=START:STOP:N[:log]`` or ``section.key=v1,v2,...``.
