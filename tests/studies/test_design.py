@@ -152,6 +152,11 @@ def test_a_sweep_beyond_the_work_limits_is_refused_before_it_runs():
     assert message.startswith("designs = 1000000: must be at most ")
     most = int(message.split("at most ")[1].split()[0])
     assert 1000 < most < 1_000_000 and "\n" not in message
+    # A cycle's design costs its Monte Carlo run: 100 realizations of FTP-75 (about 4.9e8
+    # samples for the three models) let about 40 designs fit, not 100.
+    cycle = Scenario("cycle", cycle="FTP-75", road_class="C", realizations=100)
+    with pytest.raises(InputError, match=r"^designs = 100: must be at most (3\d|4\d) for this"):
+        sweep(["harvester.gear_ratio=1:50:100"], cycle)
 
 
 # -------------------------------------------------------------------------------- pieces
