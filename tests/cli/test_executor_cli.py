@@ -67,3 +67,27 @@ def test_a_road_monte_carlo_on_a_dask_cluster_prints_the_numbers_of_the_serial_r
     args = ["road", "--model", "quarter", "--realizations", "3", "--duration", "5", "--quiet"]
     assert (run_json(capsys, *args, "--scheduler", dask_cluster)
             == run_json(capsys, *args, "--workers", "1"))
+
+
+def test_ctrl_c_on_a_cluster_keeps_the_pieces_and_a_local_run_finishes_them(
+        capsys, cycle_args, dask_cluster, tmp_path, monkeypatch):
+    import regensus.studies.pieces as pieces_module
+
+    serial = run_json(capsys, *cycle_args, "--workers", "1")
+    real, calls = pieces_module.RunPieces.save, []
+
+    def interrupted(self, r, value):  # Ctrl-C in the parent as the second piece comes in
+        calls.append(r)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(self, r, value)
+
+    monkeypatch.setattr(pieces_module.RunPieces, "save", interrupted)
+    where = tmp_path / "pieces"
+    code, out, err = run(capsys, *cycle_args, "--scheduler", dask_cluster, "--resume", where)
+    assert (code, out) == (130, "")
+    assert err == (f"regensus: interrupted: 1 of 4 realizations saved in {where}; continue "
+                   f"with --resume {where}\n")
+    monkeypatch.setattr(pieces_module.RunPieces, "save", real)
+    # the engine is not part of the run's identity: this machine finishes what the cluster began
+    assert run_json(capsys, *cycle_args, "--workers", "2", "--resume", where) == serial

@@ -126,6 +126,8 @@ class Executor:
         """
         items = list(items)
         results: list = [None] * len(items)
+        if not items:
+            return results
         running = self._run(function, items, largest_batch)
         try:
             for index, result in running:
@@ -324,7 +326,8 @@ class DaskExecutor(Executor):
 
         from distributed import Client
 
-        # Its own retries and timeouts log to stderr; the one error line says it all.
+        # Its retries, timeouts and cancellations log to stderr (for the rest of the process:
+        # a cancelled run logs too); the one error line says it all.
         logging.getLogger("distributed").setLevel(logging.CRITICAL)
         try:
             client = Client(self.address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)

@@ -1,0 +1,177 @@
+"""Benchmark of the executor: the local fork pool against a Dask LocalCluster, and Fig. 17.
+
+Run as a plain script::
+
+    python benchmarks/bench_executor.py                      # everything, Fig. 17 at N = 100
+    python benchmarks/bench_executor.py --fig17-realizations 0   # without Fig. 17 (~1 min)
+
+In one process it times
+
+* the cost of an engine: starting it (the fork pool's first map of 2 items, which starts and
+  stops its processes; a ``LocalCluster`` of 2 worker processes started, connected and
+  closed) and the scheduling cost per task (the time per item of a map of trivial items,
+  one item per task, less that of a map of 2 items), and per item in batches (the default:
+  a few batches per worker);
+* a cycle Monte Carlo (NEDC, three models, a few realizations) serially, on the fork pool
+  and on the LocalCluster, checking the numbers are identical;
+* Fig. 17 (3 classes x 3 cycles x 3 models, N realizations, as ``regensus figure 17``
+  runs it) through the executor (the fork pool, the default) and through the fork pool as
+  it was before the executor existed (:func:`previous_run_realizations`, kept here as the
+  baseline), checking the numbers are identical.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from unittest import mock
+
+import regensus.studies.drive as drive_module
+from regensus.studies.cycle import cycle_study
+from regensus.studies.executor import DaskExecutor, LocalExecutor, use_executor
+from regensus.studies.montecarlo import realization_seeds
+from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
+
+# --------------------------------------------------------------------------------------------
+# The baseline: run_realizations as it was before the executor (its fork pool, verbatim but
+# for the store, which the benchmark does not use)
+# --------------------------------------------------------------------------------------------
+
+_TASK = None
+
+
+def _run_block(indices_and_seeds):
+    return [(r, _TASK(seq)) for r, seq in indices_and_seeds]
+
+
+def _start_worker() -> None:
+    import signal
+
+    from threadpoolctl import threadpool_limits
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threadpool_limits(1)
+
+
+def previous_run_realizations(task, seed, n, workers=None, progress=None, store=None):
+    """The realizations over forked processes, blocks of up to 4, as before the executor."""
+    global _TASK
+    seeds = realization_seeds(seed, n)
+    results = [None] * n
+    workers = min(workers or os.cpu_count() or 1, n)
+    if workers == 1:
+        return [task(s) for s in seeds]
+    _TASK = task
+    block = max(1, min(4, n // (4 * workers) or 1))
+    blocks = [[(r, seeds[r]) for r in range(i, min(i + block, n))] for i in range(0, n, block)]
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"),
+                               initializer=_start_worker)
+    try:
+        done = 0
+        for future in as_completed([pool.submit(_run_block, b) for b in blocks]):
+            for r, value in future.result():
+                results[r] = value
+                done += 1
+                if progress is not None:
+                    progress(done)
+    finally:
+        pool.shutdown(wait=True)
+        _TASK = None
+    return results
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def _nothing(x):
+    return x
+
+
+def engine_costs(executor, items: int) -> dict:
+    """Start-up (the fork pool's) and per-task and per-item scheduling cost [s]."""
+    t0 = time.perf_counter()
+    executor.map(_nothing, range(2), largest_batch=1)
+    small = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    executor.map(_nothing, range(items), largest_batch=1)
+    one_each = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    executor.map(_nothing, range(items))
+    batched = time.perf_counter() - t0
+    return {"map of 2": small, "per task": (one_each - small) / (items - 2),
+            "per item, batched": batched / items}
+
+
+def cycle_numbers(study) -> list:
+    return [study.cases[k].realizations_w.tolist() for k in sorted(study.cases)]
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--items", type=int, default=2000, help="trivial tasks per map")
+    parser.add_argument("--cycle-realizations", type=int, default=8)
+    parser.add_argument("--fig17-realizations", type=int, default=100,
+                        help="0 leaves Fig. 17 out (each run takes about 100 s here)")
+    args = parser.parse_args(argv)
+    from distributed import LocalCluster
+
+    local = LocalExecutor(2)
+    print(f"Executor engines, 2 workers each ({os.cpu_count()} cores, load average "
+          f"{os.getloadavg()[0]:.1f})")
+    t0 = time.perf_counter()
+    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                           dashboard_address=":0")
+    dask = DaskExecutor(cluster.scheduler_address)
+    dask_start = time.perf_counter() - t0
+    costs = {"fork pool": engine_costs(local, args.items), "LocalCluster": engine_costs(dask, args.items)}
+    print(f"  {'':28s} {'fork pool':>12s} {'LocalCluster':>13s}")
+    print(f"  {'start (cluster + client)':28s} {'-':>12s} {dask_start:12.2f} s")
+    for key, unit, scale in (("map of 2", "s", 1), ("per task", "ms", 1e3),
+                             ("per item, batched", "ms", 1e3)):
+        print(f"  {key:28s} {costs['fork pool'][key] * scale:10.3f} {unit} "
+              f"{costs['LocalCluster'][key] * scale:10.3f} {unit}")
+
+    n = args.cycle_realizations
+    spec = dict(roads=RoadSpec("C"), drives=DriveSpec(cycle="NEDC"),
+                monte_carlo=MonteCarloSpec(n, 1), simulated_merit=False)
+    times, numbers = {}, {}
+    for name, engine in (("serial", LocalExecutor(1)), ("fork pool", local), ("LocalCluster", dask)):
+        with use_executor(engine):
+            t0 = time.perf_counter()
+            numbers[name] = cycle_numbers(cycle_study(**spec))
+            times[name] = time.perf_counter() - t0
+    same = numbers["fork pool"] == numbers["serial"] == numbers["LocalCluster"]
+    print(f"Cycle Monte Carlo: NEDC, class C, 3 models, N = {n} "
+          f"(numbers identical on all three: {same})")
+    for name, seconds in times.items():
+        print(f"  {name:28s} {seconds:9.1f} s")
+    t0 = time.perf_counter()
+    dask.close()
+    cluster.close()
+    print(f"  LocalCluster closed in {time.perf_counter() - t0:.2f} s")
+
+    n = args.fig17_realizations
+    if n:
+        fig17 = dict(monte_carlo=MonteCarloSpec(n, 1), simulated_merit=False)
+        t0 = time.perf_counter()
+        new = cycle_numbers(cycle_study(**fig17))
+        new_s = time.perf_counter() - t0
+        with mock.patch.object(drive_module, "run_realizations", previous_run_realizations):
+            t0 = time.perf_counter()
+            old = cycle_numbers(cycle_study(**fig17))
+            old_s = time.perf_counter() - t0
+        print(f"Fig. 17: 3 classes x 3 cycles x 3 models, N = {n} "
+              f"(numbers identical: {new == old})")
+        print(f"  through the executor (fork pool, default) {new_s:9.1f} s")
+        print(f"  the previous fork pool (baseline)         {old_s:9.1f} s")
+        print(f"  ratio                                     {new_s / old_s:9.3f}")
+    print(f"(load average at the end {os.getloadavg()[0]:.1f})")
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
