@@ -118,7 +118,10 @@ def plot_sweep_lines(table, key: str, log: bool = False, baseline=None, baseline
     fig.legend(handles, labels, loc="lower center", ncol=max(1, len(labels)), fontsize=8)
     fig.suptitle(f"figures of merit against {key} (each model's own; star: the baseline)",
                  fontsize=10)
-    fig.tight_layout(rect=(0, 0.04, 1, 0.97))
+    # Fixed margins: tight_layout measures every tick label of 13 panels (seconds).
+    height = 3.0 * rows  # margins in inches: the title above, the x labels and legend below
+    fig.subplots_adjust(left=0.06, right=0.99, bottom=0.8 / height, top=1 - 0.5 / height,
+                        wspace=0.38, hspace=0.5)
     return fig
 
 
@@ -222,7 +225,9 @@ def plot_sweep_heatmap(table, keys, logs=(False, False), baseline_values=None):
                         markeredgecolor="k", linestyle="none", gid=f"baseline-{model}")
     fig.suptitle("each model's own values; white lines: contours; star: the baseline",
                  fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    height = 4.0 * len(models)  # margins in inches
+    fig.subplots_adjust(left=0.06, right=0.97, bottom=0.6 / height, top=1 - 0.6 / height,
+                        wspace=0.5, hspace=0.45)
     return fig
 
 
