@@ -12,7 +12,9 @@ the mean square of an output row ``r`` (:mod:`regensus.model.outputs`) is
 harmonic response ``w(t) = Re(W e^{i w t})`` the time mean ``Re(W W^H) / 2`` takes the
 integral's place. :func:`second_moments` takes both as a sum ``sum_f c_f W_f L_f L_f^H W_f^H``
 with ``L_f L_f^H`` the input's (cross) spectrum or ``Y Y^H / 2``, and Simpson weights c_f
-(:func:`simpson_weights`) or 1.
+(:func:`simpson_weights`) or 1. What does not depend on the model (the input columns, their
+weights and their own block of the sum) is built by :func:`input_columns`, once for every
+model on the same road, grid and speed; :func:`column_moments` does the rest per model.
 
 ``W(f)`` comes from the state matrix's eigenvectors, ``x = V diag(1 / (i w - lambda)) V^-1
 B u``: a few array products per frequency grid instead of a linear solve per frequency.
