@@ -414,3 +414,21 @@ def test_bad_input_is_refused_in_one_line():
         sim.run(np.zeros((10, 2)), x0=[0, 0, 0, 0, 0, -1.0])
     with pytest.raises(ValueError, match=r"^step_s = .*must be given"):
         simulate_hybrid(model, np.zeros((10, 2)))
+
+
+def test_steps_advanced_together_give_the_numbers_of_steps_advanced_one_by_one():
+    """Between events many steps are advanced at once (modal recursion); the events, the
+    harvested energy and the account are those of the step-by-step path."""
+    model = build_model("full")
+    step = 1e-3
+    u = random_inputs(model, step, 1.5, seed=4, amplitude_m=0.008)
+    one = HybridSimulator(model, step, "motion-rectifier", max_chunk=1).run(u)
+    many = HybridSimulator(model, step, "motion-rectifier").run(u)
+    assert one.event_count == many.event_count and sum(one.event_count.values()) > 20
+    np.testing.assert_allclose([e[0] for e in one.events], [e[0] for e in many.events], atol=1e-8)
+    for c in model.corner_names:
+        assert many.harvested_j[c] == pytest.approx(one.harvested_j[c], rel=1e-9)
+        assert many.engaged_fraction[c] == pytest.approx(one.engaged_fraction[c], abs=1e-8)
+    assert many.energy.relative_imbalance < 1e-9
+    np.testing.assert_allclose(many.series["current_FL_a"], one.series["current_FL_a"], rtol=0,
+                               atol=1e-8 * np.abs(one.series["current_FL_a"]).max())

@@ -59,8 +59,11 @@ CORNER_STATE_NAMES = {ENGAGED: "engaged", REVERSE: "reverse", FREE: "free", STOP
 # The corner states each transmission uses.
 _STATES = {"linear": (ENGAGED,), "one-way-clutch": (ENGAGED, FREE, STOPPED),
            "motion-rectifier": (ENGAGED, REVERSE, FREE)}
-# A guard value this small next to its terms is rounding: its rate decides (mode selection).
+# A guard value this small next to its terms is rounding: its rate decides (mode selection),
+# unless the rate is rounding-small too (at a release, the speed difference's rate has the
+# sign of the rounding-small torque).
 _ROUNDING = 1e-11
+_RATE_ROUNDING = 1e-8
 
 
 @dataclass(frozen=True)
@@ -407,7 +410,7 @@ class ClutchModel:
         for _ in range(2 * self.model.n_corners + 2):
             mode = self.mode(key)
             z = mode.select @ X
-            w = np.r_[z, u]
+            w = np.concatenate((z, u))
             new = list(key)
             switched = set()
             for g in mode.guards:
@@ -415,8 +418,9 @@ class ClutchModel:
                     continue
                 value = float(g.row @ w)
                 scale = float(np.abs(g.row) @ np.abs(w))
-                if value > _ROUNDING * scale or (abs(value) <= _ROUNDING * scale
-                                                 and float(g.rate_row @ np.r_[w, d]) > 0.0):
+                wd = np.concatenate((w, d))
+                rising = float(g.rate_row @ wd) > _RATE_ROUNDING * float(np.abs(g.rate_row) @ np.abs(wd))
+                if value > _ROUNDING * scale or (abs(value) <= _ROUNDING * scale and rising):
                     new[g.corner] = g.target
                     switched.add(g.corner)
             if tuple(new) == key:

@@ -179,6 +179,9 @@ class HybridSimulator:
         ``harvester.transmission``.
     event_tolerance_s : float, optional
         Width of the interval each switching event is bracketed in [s]; default 1e-9 steps.
+    max_chunk : int, optional
+        Most steps advanced at once between events (vectorized); 1 advances step by step,
+        with the same numbers to rounding. Default 256.
 
     Attributes
     ----------
@@ -188,7 +191,8 @@ class HybridSimulator:
     """
 
     def __init__(self, model: SuspensionModel, step_s: float, transmission: str | None = None,
-                 event_tolerance_s: float | None = None) -> None:
+                 event_tolerance_s: float | None = None, max_chunk: int = 256) -> None:
+        self.max_chunk = int(checks.in_interval("max_chunk", max_chunk, 1, 1 << 20, unit=""))
         self.model = model
         self.clutch = ClutchModel(model, transmission)
         self.transmission = self.clutch.transmission
@@ -334,11 +338,40 @@ class _Run:
         X = self.clutch.engage(X, self.clutch.initial_key, key) if key != self.clutch.initial_key else X
         self.stored_initial = self.stored(X, u[0], d0)
         self._record(0, X, key)
-        for k in range(u.shape[0] - 1):
+        k, n, run = 0, u.shape[0], 16
+        while k < n - 1:
+            ms = self.sim._mode(key)
+            length = min(self.sim.max_chunk, n - 1 - k, max(16, 2 * run))
+            if length >= 2:  # the steps before the next possible event, all at once
+                Z, run = ms.advance(ms.mode.select @ X, u[k:k + length + 1])
+                if run:
+                    self._accept(ms, k, Z[:, :run + 1])
+                    X = ms.mode.lift @ Z[:, run]
+                    k += run
+                if run == length:
+                    continue
             X, key = self._step(k, X, key)
             self._record(k + 1, X, key)
+            k += 1
         self.final_X, self.final_key = X, key
         self.stored_final = self.stored(X, u[-1], (u[-1] - u[-2]) / h)
+
+    def _accept(self, ms: ModeStep, k: int, Z: np.ndarray) -> None:
+        """Take the steps from sample `k` through the states `Z` (no event inside them)."""
+        count = Z.shape[1] - 1
+        h = self.sim.step_s
+        u = self.u[k:k + count + 1]
+        W = np.vstack([Z[:, :count], u[:-1].T, (np.diff(u, axis=0) / h).T])
+        ms.moment += W @ W.T
+        ms.steps += count
+        inside = max(0, min(count, k + count - self.start))  # the steps in the window
+        if inside:
+            Wi = W[:, count - inside:]
+            ms.window_moment += Wi @ Wi.T
+            ms.window_steps += inside
+        if self.states is not None:
+            self.states[k + 1:k + count + 1] = (ms.mode.lift @ Z[:, 1:]).T
+            self.keys[k + 1:k + count + 1] = ms.key
 
     def _record(self, k: int, X, key) -> None:
         if self.states is not None:
@@ -352,6 +385,7 @@ class _Run:
         d = (u1 - u0) / h
         window = k >= self.start
         tau, last_event, per_corner = 0.0, {}, np.zeros(len(key), dtype=int)
+        ignore: set = set()  # guards due at the start of a part step whose switch did not hold
         while tau < h:
             ms = self.sim._mode(key)
             z = ms.mode.select @ X
@@ -362,7 +396,7 @@ class _Run:
             else:
                 sub = DiscreteFOH.from_continuous(ms.mode.A, ms.mode.B, rem, method="blocked")
                 z1 = sub.phi @ z + sub.gamma_u @ ua + sub.gamma_d @ d
-            hit = first_due(ms, z, ua, z1, u1, d, rem, tol)
+            hit = first_due(ms, z, ua, z1, u1, d, rem, tol, ignore)
             if hit is None:
                 w = np.concatenate((z, ua, d))
                 if tau == 0.0:
@@ -375,11 +409,19 @@ class _Run:
                     self._part(ms, sub, w, rem, window)
                 return ms.mode.lift @ z1, key
             j, b = hit
-            sub = DiscreteFOH.from_continuous(ms.mode.A, ms.mode.B, b, method="blocked")
-            z_b = sub.phi @ z + sub.gamma_u @ ua + sub.gamma_d @ d
-            self._part(ms, sub, np.concatenate((z, ua, d)), b, window)
-            tau = min(tau + b, h)
+            if b > 0.0:
+                sub = DiscreteFOH.from_continuous(ms.mode.A, ms.mode.B, b, method="blocked")
+                z_b = sub.phi @ z + sub.gamma_u @ ua + sub.gamma_d @ d
+                self._part(ms, sub, np.concatenate((z, ua, d)), b, window)
+                tau = min(tau + b, h)
+                ignore = set()
+            else:
+                z_b = z
+            before = key
             X, key = self._switch(ms, j, ms.mode.lift @ z_b, key, u0 + tau * d, d, k * h + tau)
+            if key == before:
+                ignore.add(j)
+                continue
             for c in np.flatnonzero(np.array(key) != np.array(ms.key)):
                 per_corner[c] += 1
                 if c in last_event:

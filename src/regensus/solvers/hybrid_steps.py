@@ -6,17 +6,22 @@ Used by :mod:`regensus.solvers.hybrid`; see there for the method.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
 from regensus.model.clutch import ClutchModel
 from regensus.solvers.lti import DiscreteFOH
+from regensus.solvers.lti.propagate import Propagator
 
 __all__ = ["ModeStep", "bracket_event", "first_due"]
 
 # Eigenvector condition number above which the in-step evaluation uses the matrix exponential.
 _MODAL_CONDITION = 1e8
+# A guard this small next to its terms is zero to rounding; its rate, to this.
+_ROUNDING = 1e-11
+_RATE_ROUNDING = 1e-8
 
 
 def _phi(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -75,6 +80,57 @@ class ModeStep:
             self.Vinv = np.linalg.inv(V)
             self.Bm = self.Vinv @ mode.B
         self.fastest_hz = float(np.max(np.abs(mu.imag))) / (2 * math.pi)
+        self._propagator = None
+        self._workspace = None
+
+    def advance(self, z0: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, int]:
+        """The states over the steps of `u` from `z0`, up to the first step a guard may come
+        due in (the exact check, and the event, are the caller's).
+
+        A step is flagged when a guard is positive at its end, or when its rate falls
+        through zero inside and the guard could reach zero before (bounded by the larger
+        end rate times the time to the rate's zero, the rate taken as linear in the step).
+
+        Parameters
+        ----------
+        z0 : ndarray, shape (n_z,)
+            The state at the first sample of `u`.
+        u : ndarray, shape (L + 1, m)
+            The input samples of ``L`` steps.
+
+        Returns
+        -------
+        states : ndarray, shape (n_z, L + 1)
+            ``z`` at each sample of `u` (the first is `z0`).
+        clean : int
+            The steps before the first flagged one (``L`` when none is).
+        """
+        L = u.shape[0] - 1
+        if self._propagator is None:
+            auto = DiscreteFOH.from_continuous(self.mode.A, self.mode.B, self.disc.step_s)
+            self._propagator = Propagator(auto)
+        prop = self._propagator
+        if self._workspace is None or self._workspace["pairs"].shape[0] < L:
+            self._workspace = prop.workspace(max(L, 256), u.shape[1])
+        out = np.empty((self.mode.n_states, L + 1))
+        xi = np.empty((self.mode.n_states, L))
+        prop.advance(prop.Tinv @ z0, np.hstack([u[:-1], u[1:]]), xi, self._workspace)
+        out[:, 0] = z0
+        out[:, 1:] = prop.T @ xi
+        if not self.guard_rows.size:
+            return out, L
+        nz = self.mode.n_states
+        d = np.diff(u, axis=0) / self.disc.step_s
+        values = self.guard_rows[:, :nz] @ out + self.guard_rows[:, nz:] @ u.T
+        rates = self.guard_rates[:, :nz] @ out + self.guard_rates[:, nz:nz + u.shape[1]] @ u.T
+        slope = self.guard_rates[:, nz + u.shape[1]:] @ d.T
+        r0, r1 = rates[:, :-1] + slope, rates[:, 1:] + slope
+        v0, v1 = values[:, :-1], values[:, 1:]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            reach = v0 + np.maximum(r0, 0.0) * self.disc.step_s * r0 / (r0 - r1)
+        flagged = (v0 <= 0) & ((v1 > 0) | ((r0 > 0) & (r1 < 0) & (reach > 0)))
+        steps = np.flatnonzero(flagged.any(axis=0))
+        return out, int(steps[0]) if steps.size else L
 
     def state_at(self, z: np.ndarray, u: np.ndarray, d: np.ndarray, tau: float) -> np.ndarray:
         """The exact state ``tau`` after `z` under the input ``u + t d``.
@@ -187,7 +243,7 @@ def _rate_root(f, a: float, fa: float, b: float, fb: float, tol: float) -> float
     return 0.5 * (lo + hi)
 
 
-def first_due(ms: ModeStep, z, ua, z1, u1, d, rem: float, tol: float):
+def first_due(ms: ModeStep, z, ua, z1, u1, d, rem: float, tol: float, ignore=()):
     """The earliest guard of `ms` due inside the part step ``[0, rem]`` and the end of the
     interval of width <= `tol` its event is bracketed in, or None.
 
@@ -208,6 +264,8 @@ def first_due(ms: ModeStep, z, ua, z1, u1, d, rem: float, tol: float):
         The part step's length [s].
     tol : float
         The event tolerance [s].
+    ignore : collection of int, optional
+        Guards not to check (due at the start, but the mode could not switch); default none.
 
     Returns
     -------
@@ -219,23 +277,40 @@ def first_due(ms: ModeStep, z, ua, z1, u1, d, rem: float, tol: float):
     w0, w1 = np.concatenate((z, ua)), np.concatenate((z1, u1))
     v0, v1 = ms.guard_rows @ w0, ms.guard_rows @ w1
     r0, r1 = ms.guard_rates @ np.concatenate((w0, d)), ms.guard_rates @ np.concatenate((w1, d))
+    band = _ROUNDING * (np.abs(ms.guard_rows) @ np.abs(w0))
+    # A rate this small is zero too: at a release the free mode's speed difference has a
+    # rate of the sign of the (just negative, rounding-small) clutch torque.
+    rate_band = _RATE_ROUNDING * (np.abs(ms.guard_rates) @ np.abs(np.concatenate((w0, d))))
     best = None
     for j in range(v0.size):
-        if v0[j] > 0:
-            continue  # rounding-small and falling (the mode was chosen so): not a new event
+        if j in ignore:
+            continue
+        if v0[j] > band[j] or (v0[j] > 0 and r0[j] > rate_band[j]):
+            return j, 0.0  # due at the start (a mode kept although a switch was due)
+        value = functools.partial(ms.guard_value, j, z, ua, d)
+        rate = functools.partial(ms.guard_rate, j, z, ua, d)
+        start, f_start, r_start = 0.0, min(v0[j], 0.0), r0[j]
+        if v0[j] > -band[j] and r0[j] <= rate_band[j]:
+            # At zero and leaving it (just after the event that made this mode): a root near
+            # the start would be rounding; a real one comes after the guard's minimum.
+            if r1[j] <= 0:
+                continue
+            lo, hi = bracket_event(rate, 0.0, min(r0[j], 0.0), rem, r1[j], tol)
+            start, f_start, r_start = hi, value(hi), rate(hi)
+            if f_start > 0:
+                continue  # it never left zero by more than rounding: grazing
         if v1[j] > 0:
             top, f_top = rem, v1[j]
-        elif r0[j] > 0 and r1[j] < 0:  # a maximum inside the step: does it reach zero?
-            tm = _rate_root(lambda t: ms.guard_rate(j, z, ua, d, t), 0.0, r0[j], rem, r1[j], tol)
-            top, f_top = tm, ms.guard_value(j, z, ua, d, tm)
+        elif r_start > 0 and r1[j] < 0:  # a maximum inside the step: does it reach zero?
+            top = _rate_root(rate, start, r_start, rem, r1[j], tol)
+            f_top = value(top)
             if f_top <= 0:
                 continue
         else:
             continue
-        if best is not None and top > best[1] and ms.guard_value(j, z, ua, d, best[1]) <= 0:
+        if best is not None and (start >= best[1] or (top > best[1] and value(best[1]) <= 0)):
             continue  # not due before the earliest event found
-        a, b = bracket_event(lambda t: ms.guard_value(j, z, ua, d, t), 0.0, min(v0[j], 0.0), top,
-                        f_top, tol)
+        a, b = bracket_event(value, start, f_start, top, f_top, tol)
         if best is None or b < best[1]:
             best = (j, b)
     return best
