@@ -117,7 +117,8 @@ def build_scenario(road_class, speed, sine, amplitude, wavelength, cycle_name, r
             continue
         if given[option] is not None and kind not in kinds:
             raise checks.invalid(option, given[option], f"must be given only with "
-                                 f"{_scenario_words(kinds)} (this scenario is {_scenario_words((kind,))})")
+                                 f"{_scenario_words(kinds)} (this scenario is "
+                                 f"{_scenario_words((kind,))})")
     if kind == "cycle" and road_class is None:
         raise not_given("--road-class", "must be given with --cycle (the ISO 8608 class of "
                         "the cycle's roads)")
@@ -128,8 +129,8 @@ def build_scenario(road_class, speed, sine, amplitude, wavelength, cycle_name, r
               "step_s": step_s}
     if kind == "cycle":
         fields["realizations"] = 20 if realizations is None else realizations
-    extra = {"seed": seed if kind == "cycle" else None, "confidence": confidence, "amplitude_m": amplitude,
-             "wavelength_m": wavelength, "tracks": tracks}
+    extra = {"seed": seed if kind == "cycle" else None, "confidence": confidence,
+             "amplitude_m": amplitude, "wavelength_m": wavelength, "tracks": tracks}
     return Scenario(**fields, **{k: v for k, v in extra.items() if v is not None})
 
 
@@ -261,7 +262,8 @@ def sweep_report(result, base: dict) -> tuple[dict, list]:
     skipped = [{"parameters": dict(d), "reason": str(reason)} for d, reason in result.skipped]
     data = {"scenario": result.scenario.to_dict(), "models": list(result.models),
             "varied": _varied_json(result.variations), "designs": designs,
-            "evaluated": len(table) // max(1, len(result.models)), "skipped": skipped, "pareto": pareto, "best": best,
+            "evaluated": len(table) // max(1, len(result.models)), "skipped": skipped,
+            "pareto": pareto, "best": best,
             "baseline": {"parameters": base, "figures": {m: _figures_json(f) for m, f in
                                                          result.baseline.items()}}}
     lines = [f"sweep of {designs} designs x {len(result.models)} model(s) "
@@ -408,14 +410,6 @@ def optimize(ctx, model_name, variations, objectives, constraints, max_evaluatio
     ctx.finish(data, lines, lambda out: _write_optimize_files(out, result, varied, data))
 
 
-def _goal_text(goal) -> str:
-    return f"{goal.sense}:{goal.name}"
-
-
-def _bound_text(bound) -> str:
-    return f"{bound.name}{bound.op}{bound.value if isinstance(bound.value, str) else f'{bound.value:g}'}"
-
-
 def optimize_report(result, scenario, variations, objectives, constraints, seed):
     """The optimize command's JSON object and text lines.
 
@@ -442,15 +436,15 @@ def optimize_report(result, scenario, variations, objectives, constraints, seed)
     data = {"model": result.model, "scenario": scenario.to_dict(),
             "varied": [{"key": v.key, "low": v.bounds[0], "high": v.bounds[1], "log": v.log}
                        for v in variations],
-            "objectives": [_goal_text(g) for g in objectives],
-            "constraints": [_bound_text(c) for c in constraints], "seed": seed,
+            "objectives": [g.text for g in objectives],
+            "constraints": [c.text for c in constraints], "seed": seed,
             **summary}
     data["best"] = {"parameters": dict(summary["best"]["parameters"]),
                     "figures": _figures_json(summary["best"]["figures"])}
     data["baseline"] = {"figures": _figures_json(summary["baseline"]["figures"])}
     if summary.get("front") is not None:
-        data["front"] = [{"parameters": dict(p["parameters"]), "figures": _figures_json(p["figures"])}
-                         for p in summary["front"]]
+        data["front"] = [{"parameters": dict(p["parameters"]),
+                          "figures": _figures_json(p["figures"])} for p in summary["front"]]
     met = "met" if result.constraints_met else "NOT met"
     lines = [f"optimum of the {result.model} model on {scenario.description}: "
              f"{' and '.join(data['objectives'])}"
