@@ -156,9 +156,18 @@ class _Token:
         return self.token
 
 
-def test_the_function_is_sent_once_per_worker_not_per_task(dask):
+def _functions_held(dask_worker=None) -> int:
+    return len(executor_module._FUNCTIONS)
+
+
+def test_the_function_is_sent_once_per_worker_not_per_task_and_dropped_after(dask,
+                                                                              dask_cluster):
+    from distributed import Client
+
     tokens = dask.map(_Token(), range(24), largest_batch=1)  # 24 tasks
     assert 1 <= len(set(tokens)) <= dask.workers == 2
+    with Client(dask_cluster, set_as_default=False) as client:  # a study's set-up is large
+        assert set(client.run(_functions_held).values()) == {0}
 
 
 def test_a_drive_setup_pickles_without_its_built_parts_and_gives_the_same_realization():

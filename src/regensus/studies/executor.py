@@ -269,23 +269,31 @@ class LocalExecutor(Executor):
 # Dask engine
 # --------------------------------------------------------------------------------------------
 
-#: Per worker thread: the token and unpickled function of the map it last ran.
-_THREAD = threading.local()
+#: On a Dask worker, per thread: the token and the unpickled function of the map it runs.
+_FUNCTIONS: dict[int, tuple[str, Callable]] = {}
 _BLAS_LIMITED = {"done": False}
 
 
 def _run_dask_batch(token: str, payload: bytes, items: list) -> list:
     """A batch on a Dask worker: the map's function unpickled once per thread, then run."""
-    if getattr(_THREAD, "token", None) != token:
-        # One function per thread: the previous map's set-up is dropped, not kept.
-        _THREAD.function, _THREAD.token = None, None
-        _THREAD.function, _THREAD.token = pickle.loads(payload), token
+    thread = threading.get_ident()
+    if _FUNCTIONS.get(thread, ("",))[0] != token:
+        _FUNCTIONS.pop(thread, None)  # one function per thread: the previous one dropped first
+        _FUNCTIONS[thread] = (token, pickle.loads(payload))
     if not _BLAS_LIMITED["done"]:
         # For good (not a context per task): the worker's threads share the limit, and one
         # task restoring it would lift it under another (Dask's nannies set 1 thread too).
         _limit_blas_threads()
         _BLAS_LIMITED["done"] = True
-    return [_THREAD.function(item) for item in items]
+    function = _FUNCTIONS[thread][1]
+    return [function(item) for item in items]
+
+
+def _forget(token: str) -> None:
+    """Drop a finished map's functions on a worker (a study's set-up can be large)."""
+    for thread, (held, _) in list(_FUNCTIONS.items()):
+        if held == token:
+            _FUNCTIONS.pop(thread, None)
 
 
 def _worker_version() -> str:
@@ -369,12 +377,11 @@ class DaskExecutor(Executor):
 
         client = self._connect()
         batches = _batches(len(items), self.workers, largest_batch)
-        futures, batch_of = [], {}
+        futures, batch_of, token = [], {}, uuid.uuid4().hex
         try:
             # The function once to every worker, then only the items per task.
             payload = client.scatter(cloudpickle.dumps(function), broadcast=True, hash=False)
             futures.append(payload)
-            token = uuid.uuid4().hex
             for batch in batches:
                 future = client.submit(_run_dask_batch, token, payload,
                                        [items[i] for i in batch], pure=False)
@@ -383,14 +390,17 @@ class DaskExecutor(Executor):
             for future, values in completed(futures[1:], loop=client.loop, with_results=True):
                 yield from zip(batch_of[future.key], values)
         except BaseException:  # GeneratorExit too: the caller stopped (an error in on_result)
-            self._abandon(futures)
+            self._abandon(futures, token)
             raise
+        client.run(_forget, token)
 
-    def _abandon(self, futures) -> None:
+    def _abandon(self, futures, token: str) -> None:
         """Cancel the tasks not yet done and close the client (Ctrl-C or an error)."""
         client, self._client = self._client, None
         with contextlib.suppress(Exception):
             client.cancel(futures)
+        with contextlib.suppress(Exception):
+            client.run(_forget, token)
         with contextlib.suppress(Exception):
             client.close(timeout=CONNECT_TIMEOUT_S)
 
