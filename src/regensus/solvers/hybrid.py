@@ -32,8 +32,7 @@ from regensus import checks
 from regensus.excitation.wheel_inputs import WheelInputs
 from regensus.model.assembly import SuspensionModel
 from regensus.model.clutch import CORNER_STATE_NAMES, REVERSE, ClutchModel
-from regensus.solvers.hybrid_steps import ModeStep, first_due
-from regensus.solvers.lti import DiscreteFOH
+from regensus.solvers.hybrid_steps import ModeStep, first_due, part_step_moment
 from regensus.solvers.timedomain import EnergyAccount
 
 __all__ = ["HybridEnergyAccount", "HybridResult", "HybridSimulator", "simulate_hybrid",
@@ -394,8 +393,7 @@ class _Run:
             if tau == 0.0:
                 z1 = ms.disc.phi @ z + ms.disc.gamma0 @ u0 + ms.disc.gamma1 @ u1
             else:
-                sub = DiscreteFOH.from_continuous(ms.mode.A, ms.mode.B, rem, method="blocked")
-                z1 = sub.phi @ z + sub.gamma_u @ ua + sub.gamma_d @ d
+                z1 = ms.state_at(z, ua, d, rem)
             hit = first_due(ms, z, ua, z1, u1, d, rem, tol, ignore)
             if hit is None:
                 w = np.concatenate((z, ua, d))
@@ -406,13 +404,12 @@ class _Run:
                         ms.window_moment += np.outer(w, w)
                         ms.window_steps += 1
                 else:
-                    self._part(ms, sub, w, rem, window)
+                    self._part(ms, w, rem, window)
                 return ms.mode.lift @ z1, key
             j, b = hit
             if b > 0.0:
-                sub = DiscreteFOH.from_continuous(ms.mode.A, ms.mode.B, b, method="blocked")
-                z_b = sub.phi @ z + sub.gamma_u @ ua + sub.gamma_d @ d
-                self._part(ms, sub, np.concatenate((z, ua, d)), b, window)
+                z_b = ms.state_at(z, ua, d, b)
+                self._part(ms, np.concatenate((z, ua, d)), b, window)
                 tau = min(tau + b, h)
                 ignore = set()
             else:
@@ -451,10 +448,9 @@ class _Run:
                                         CORNER_STATE_NAMES[a], CORNER_STATE_NAMES[b]))
         return X_new, new_key
 
-    def _part(self, ms: ModeStep, sub: DiscreteFOH, w: np.ndarray, length: float,
-              window: bool) -> None:
+    def _part(self, ms: ModeStep, w: np.ndarray, length: float, window: bool) -> None:
         """Add the exact integrals over a part step of `length` from ``w = [z; u; d]``."""
-        self.totals.add(ms.forms, sub.second_moment(np.outer(w, w)), window)
+        self.totals.add(ms.forms, part_step_moment(ms.F, w, length), window)
         if window:
             self.part_engaged_s += length * ms.mode.engaged()
 

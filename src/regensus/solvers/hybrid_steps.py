@@ -10,28 +10,73 @@ import functools
 import math
 
 import numpy as np
+import scipy.linalg
 
 from regensus.model.clutch import ClutchModel
 from regensus.solvers.lti import DiscreteFOH
 from regensus.solvers.lti.propagate import Propagator
 
-__all__ = ["ModeStep", "bracket_event", "first_due"]
+__all__ = ["ModeStep", "bracket_event", "first_due", "part_step_moment"]
 
 # Eigenvector condition number above which the in-step evaluation uses the matrix exponential.
 _MODAL_CONDITION = 1e8
 # A guard this small next to its terms is zero to rounding; its rate, to this.
 _ROUNDING = 1e-11
 _RATE_ROUNDING = 1e-8
+# Van Loan sub-step: ||F delta||_1 <= this keeps the block exponential well scaled next to
+# the stiff electrical pole; then double up (as regensus.solvers.lti.discretize does).
+_VAN_LOAN_NORM = 0.5
+
+
+def part_step_moment(F: np.ndarray, w: np.ndarray, tau: float) -> np.ndarray:
+    """``int_0^tau expm(F s) w w^T expm(F^T s) ds``: the exact second moment of
+    ``[z; u; d]`` over a part step from `w` (Van Loan's block exponential on a short
+    sub-step, then doubling, so that a stiff pole adds only well-scaled terms).
+
+    Parameters
+    ----------
+    F : ndarray, shape (n, n)
+        The augmented generator ``[[A, B, 0], [0, 0, I], [0, 0, 0]]``.
+    w : ndarray, shape (n,)
+        ``[z; u; d]`` at the part step's start.
+    tau : float
+        Its length [s].
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+    """
+    scale = float(np.max(np.abs(w))) ** 2
+    size = F.shape[0]
+    if scale == 0.0 or tau <= 0.0:
+        return np.zeros((size, size))
+    wn = w / math.sqrt(scale)
+    norm = float(np.linalg.norm(F, 1)) * tau
+    doublings = max(0, math.ceil(math.log2(norm / _VAN_LOAN_NORM))) if norm > 0 else 0
+    delta = tau / 2.0 ** doublings
+    M = np.zeros((2 * size, 2 * size))
+    M[:size, :size] = -F
+    M[:size, size:] = np.outer(wn, wn)
+    M[size:, size:] = F.T
+    E = scipy.linalg.expm(M * delta)
+    Ed = E[size:, size:]  # expm(F^T delta)
+    G = Ed.T @ E[:size, size:]
+    for _ in range(doublings):
+        G = G + Ed.T @ G @ Ed
+        Ed = Ed @ Ed
+    return 0.5 * (G + G.T) * scale
 
 
 def _phi(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``(e^z - 1) / z`` and ``(e^z - 1 - z) / z^2``, by series where they cancel."""
+    """``(e^z - 1) / z`` and ``(e^z - 1 - z) / z^2`` (z != 0), by series where they cancel."""
+    e = np.expm1(z)
+    p1 = e / z
+    p2 = (e - z) / (z * z)
     small = np.abs(z) < 0.05
-    zs = np.where(small, 1.0, z)
-    e = np.expm1(zs)
-    p1 = np.where(small, 1 + z / 2 + z ** 2 / 6 + z ** 3 / 24 + z ** 4 / 120, e / zs)
-    p2 = np.where(small, 0.5 + z / 6 + z ** 2 / 24 + z ** 3 / 120 + z ** 4 / 720,
-                  (e - zs) / zs ** 2)
+    if small.any():
+        zs = z[small]
+        p1[small] = 1 + zs / 2 + zs ** 2 / 6 + zs ** 3 / 24 + zs ** 4 / 120
+        p2[small] = 0.5 + zs / 6 + zs ** 2 / 24 + zs ** 3 / 120 + zs ** 4 / 720
     return p1, p2
 
 
@@ -79,9 +124,14 @@ class ModeStep:
             self.mu, self.V = mu, V
             self.Vinv = np.linalg.inv(V)
             self.Bm = self.Vinv @ mode.B
+            # the guards and their rates on the modal coordinates (one product per value)
+            self.guard_modal = self.guard_rows[:, :nz] @ V
+            self.rate_modal = self.guard_rates[:, :nz] @ V
         self.fastest_hz = float(np.max(np.abs(mu.imag))) / (2 * math.pi)
+        self.F = self.disc.augmented_generator
         self._propagator = None
         self._workspace = None
+        self._last_key, self._last_terms = None, None
 
     def advance(self, z0: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, int]:
         """The states over the steps of `u` from `z0`, up to the first step a guard may come
@@ -153,10 +203,20 @@ class ModeStep:
         if not self.modal:
             sub = DiscreteFOH.from_continuous(self.mode.A, self.mode.B, tau, method="blocked")
             return sub.phi @ z + sub.gamma_u @ u + sub.gamma_d @ d
+        return (self.V @ self._modal_at(self._terms(z, u, d), tau)).real
+
+    def _terms(self, z, u, d) -> tuple:
+        """The modal coordinates of `z`, `u` and `d` (kept for the values at other instants)."""
+        key = (id(z), id(u), id(d))
+        if self._last_key != key:
+            self._last_key = key
+            self._last_terms = (self.Vinv @ z, self.Bm @ u, self.Bm @ d, (z, u, d))
+        return self._last_terms
+
+    def _modal_at(self, terms, tau: float) -> np.ndarray:
         x = self.mu * tau
         p1, p2 = _phi(x)
-        xi = np.exp(x) * (self.Vinv @ z) + tau * p1 * (self.Bm @ u) + tau ** 2 * p2 * (self.Bm @ d)
-        return (self.V @ xi).real
+        return np.exp(x) * terms[0] + tau * p1 * terms[1] + tau ** 2 * p2 * terms[2]
 
     def guard_value(self, j: int, z, u, d, tau: float) -> float:
         """Guard `j` at ``tau`` after the start (arguments as :meth:`state_at`).
@@ -174,6 +234,9 @@ class ModeStep:
         """
         nz = self.mode.n_states
         row = self.guard_rows[j]
+        if self.modal and tau > 0.0:
+            xi = self._modal_at(self._terms(z, u, d), tau)
+            return float((self.guard_modal[j] @ xi).real + row[nz:] @ (u + tau * d))
         return float(row[:nz] @ self.state_at(z, u, d, tau) + row[nz:] @ (u + tau * d))
 
     def guard_rate(self, j: int, z, u, d, tau: float) -> float:
@@ -188,7 +251,13 @@ class ModeStep:
         -------
         float
         """
-        return float(self.guard_rates[j] @ np.r_[self.state_at(z, u, d, tau), u + tau * d, d])
+        nz, m = self.mode.n_states, u.size
+        rate = self.guard_rates[j]
+        inputs = rate[nz:nz + m] @ (u + tau * d) + rate[nz + m:] @ d
+        if self.modal and tau > 0.0:
+            xi = self._modal_at(self._terms(z, u, d), tau)
+            return float((self.rate_modal[j] @ xi).real + inputs)
+        return float(rate[:nz] @ self.state_at(z, u, d, tau) + inputs)
 
 
 def bracket_event(f, a: float, fa: float, b: float, fb: float, tol: float) -> tuple[float, float]:
