@@ -7,7 +7,9 @@ driven speed minus output speed, output speed) are checked at the step's end and
 guard's rate changes sign inside the step, at its extremum, so an engagement and a release
 inside one step are both found. An event is bracketed to ``event_tolerance_s`` on the exact
 solution inside the step (its modal form, evaluated at any instant), the step is restarted
-there in the new mode, and the rest of the step is simulated exactly.
+there in the new mode, and the rest of the step is simulated exactly. The steps between
+events are advanced together (the modal recursion of :mod:`regensus.solvers.lti.propagate`),
+their guards checked all at once; a step that may hold an event is taken alone.
 
 The energy account holds the exact integrals of the model's quadratic forms over every step
 and part step (the second moment of ``[z; u; d]``, Van Loan), per run::
@@ -103,8 +105,9 @@ class HybridResult:
     harvested_j : dict of str to float
         Exact harvested energy R_e int I^2 dt of each RSA over the averaging interval [J].
     mean_per_rsa_power_w : dict of str to float
-        Its mean [W]; ``mean_total_power_w`` their sum.
+        Its mean over the averaging interval [W].
     mean_total_power_w : float
+        Their sum [W].
     engaged_fraction : dict of str to float
         Fraction of the averaging interval each corner's output side was driven.
     event_count : dict of str to int
