@@ -214,7 +214,7 @@ class HybridSimulator:
     def _coarse_step_warning(self) -> tuple:
         nc = self.model.n_corners
         keys = {(state,) * nc for state in self.clutch.states if state != REVERSE}
-        fastest = max(ModeStep(self.clutch, key, self.step_s).fastest_hz for key in keys)
+        fastest = max(self._mode(key).fastest_hz for key in keys)
         per_period = math.inf if fastest == 0 else 1.0 / (fastest * self.step_s)
         if per_period >= MIN_SAMPLES_PER_MODE_PERIOD:
             return ()
