@@ -432,3 +432,20 @@ def test_steps_advanced_together_give_the_numbers_of_steps_advanced_one_by_one()
     assert many.energy.relative_imbalance < 1e-9
     np.testing.assert_allclose(many.series["current_FL_a"], one.series["current_FL_a"], rtol=0,
                                atol=1e-8 * np.abs(one.series["current_FL_a"]).max())
+
+
+def test_run_drive_sees_the_linear_simulator_s_road():
+    """A drive is the linear simulator's drive: with the linear transmission, the same
+    powers as TimeDomainSimulator.run_drive on a random two-track road."""
+    from regensus.excitation.iso8608 import RoadSpectrum
+    from regensus.excitation.profiles import generate_road
+
+    model = build_model("full")
+    road = generate_road(RoadSpectrum.from_class("C"), 60.0, 0.05, rng=3, n_tracks=2,
+                         track_width_m=1.4)
+    ours = HybridSimulator(model, 1e-3, "linear").run_drive(road, 15.0, 2.0)
+    linear = TimeDomainSimulator(model, 1e-3).run_drive(road, 15.0, 2.0)
+    for c in model.corner_names:
+        assert ours.mean_per_rsa_power_w[c] == pytest.approx(linear.mean_per_rsa_power_w[c], rel=1e-9)
+    clutch = HybridSimulator(model, 1e-3, "one-way-clutch").run_drive(road, 15.0, 2.0)
+    assert clutch.energy.relative_imbalance < 1e-9 and sum(clutch.event_count.values()) > 8

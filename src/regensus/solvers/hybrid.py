@@ -31,7 +31,7 @@ import numpy as np
 from threadpoolctl import ThreadpoolController
 
 from regensus import checks
-from regensus.excitation.wheel_inputs import WheelInputs
+from regensus.excitation.wheel_inputs import WheelInputs, drive_sampler_function
 from regensus.model.assembly import SuspensionModel
 from regensus.model.clutch import CORNER_STATE_NAMES, REVERSE, ClutchModel
 from regensus.solvers.hybrid_steps import ModeStep, first_due, part_step_moment
@@ -295,6 +295,42 @@ class HybridSimulator:
         with _blas_controller().limit(limits=1):
             run.go(self.initial_state(x0, u[0]))
             return run.result(t0)
+
+    def run_drive(self, road, speed, duration_s: float, x0=None, start_m: float | None = None,
+                  averaging_start_s: float = 0.0, keep_series: bool = False) -> HybridResult:
+        """Drive along `road` at `speed` for `duration_s` (the linear simulator's
+        :meth:`~regensus.solvers.timedomain.TimeDomainSimulator.run_drive`, same inputs).
+
+        The wheel inputs of the whole drive are made first (16 bytes per wheel and sample:
+        120 MB for FTP-75 at 1 kHz on the full model).
+
+        Parameters
+        ----------
+        road : Road
+            The road, long enough for the drive.
+        speed : float or SpeedProfile
+            Constant speed [m/s] or a speed trace.
+        duration_s : float
+            Drive length [s]; samples at ``k * step_s`` up to it.
+        x0, averaging_start_s
+            As in :meth:`run`.
+        start_m : float, optional
+            Road position of the front axle at t = 0 (default: rear axle at the road origin).
+        keep_series : bool, optional
+            Keep the time series; default False.
+
+        Returns
+        -------
+        HybridResult
+        """
+        duration = checks.real("duration_s", duration_s)
+        if not (math.isfinite(duration) and duration > self.step_s):
+            raise checks.invalid("duration_s", duration,
+                                 f"must be a finite number > one step ({self.step_s:g} s)")
+        n_samples = int(np.floor(duration / self.step_s + 1e-9)) + 1
+        source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
+        return self.run(source(0, n_samples), x0=x0, averaging_start_s=averaging_start_s,
+                        keep_series=keep_series)
 
     def _inputs(self, inputs) -> tuple[np.ndarray, float]:
         nc = self.model.n_corners
