@@ -23,6 +23,7 @@ In one process it times
 from __future__ import annotations
 
 import argparse
+import contextlib
 import multiprocessing
 import os
 import sys
@@ -116,7 +117,19 @@ def main(argv=None) -> int:
     parser.add_argument("--cycle-realizations", type=int, default=8)
     parser.add_argument("--fig17-realizations", type=int, default=100,
                         help="0 leaves Fig. 17 out (each run takes about 100 s here)")
+    parser.add_argument("--fig17-rounds", type=int, default=1,
+                        help="Fig. 17 timed this many times each way, alternating; the best kept")
+    parser.add_argument("--fig17-only", action="store_true", help="only Fig. 17")
     args = parser.parse_args(argv)
+    same = args.fig17_only or engines(args)
+    if args.fig17_realizations:
+        same = fig17(args.fig17_realizations, args.fig17_rounds) and same
+    print(f"(load average at the end {os.getloadavg()[0]:.1f})")
+    return 0 if same else 1
+
+
+def engines(args) -> bool:
+    """The engines' costs and a cycle Monte Carlo on each; whether the numbers agree."""
     from distributed import LocalCluster
 
     local = LocalExecutor(2)
@@ -154,23 +167,34 @@ def main(argv=None) -> int:
     cluster.close()
     print(f"  LocalCluster closed in {time.perf_counter() - t0:.2f} s")
 
-    n = args.fig17_realizations
-    if n:
-        fig17 = dict(monte_carlo=MonteCarloSpec(n, 1), simulated_merit=False)
-        t0 = time.perf_counter()
-        new = cycle_numbers(cycle_study(**fig17))
-        new_s = time.perf_counter() - t0
-        with mock.patch.object(drive_module, "run_realizations", previous_run_realizations):
-            t0 = time.perf_counter()
-            old = cycle_numbers(cycle_study(**fig17))
-            old_s = time.perf_counter() - t0
-        print(f"Fig. 17: 3 classes x 3 cycles x 3 models, N = {n} "
-              f"(numbers identical: {new == old})")
-        print(f"  through the executor (fork pool, default) {new_s:9.1f} s")
-        print(f"  the previous fork pool (baseline)         {old_s:9.1f} s")
-        print(f"  ratio                                     {new_s / old_s:9.3f}")
-    print(f"(load average at the end {os.getloadavg()[0]:.1f})")
-    return 0 if same else 1
+    return same
+
+
+def fig17(n: int, rounds: int) -> bool:
+    """Fig. 17 through the executor and through the previous fork pool, alternating."""
+    spec = dict(monte_carlo=MonteCarloSpec(n, 1), simulated_merit=False)
+    times: dict = {"new": [], "old": []}
+    numbers = {}
+    for _ in range(max(1, rounds)):
+        for which in ("new", "old"):
+            patch = (mock.patch.object(drive_module, "run_realizations", previous_run_realizations)
+                     if which == "old" else contextlib.nullcontext())
+            with patch:
+                t0 = time.perf_counter()
+                numbers[which] = cycle_numbers(cycle_study(**spec))
+                times[which].append(time.perf_counter() - t0)
+    new_s, old_s = min(times["new"]), min(times["old"])
+    same = numbers["new"] == numbers["old"]
+    print(f"Fig. 17: 3 classes x 3 cycles x 3 models, N = {n}, best of {max(1, rounds)} "
+          f"(numbers identical: {same})")
+    print(f"  through the executor (fork pool, default) {new_s:9.1f} s  {_all(times['new'])}")
+    print(f"  the previous fork pool (baseline)         {old_s:9.1f} s  {_all(times['old'])}")
+    print(f"  ratio                                     {new_s / old_s:9.3f}")
+    return same
+
+
+def _all(values) -> str:
+    return "(" + ", ".join(f"{v:.1f}" for v in values) + " s)"
 
 
 if __name__ == "__main__":

@@ -28,7 +28,6 @@ The engine of a command is chosen once (:func:`executor_for`: ``--workers``,
 from __future__ import annotations
 
 import contextlib
-import math
 import multiprocessing
 import os
 import pickle
@@ -67,8 +66,10 @@ def default_workers() -> int:
 
 
 def _batches(count: int, workers: int, largest_batch: int | None) -> list[range]:
-    """Item indices 0..count-1 in consecutive batches, about BATCHES_PER_WORKER per worker."""
-    size = max(1, math.ceil(count / (BATCHES_PER_WORKER * max(1, workers))))
+    """Item indices 0..count-1 in consecutive batches, at least BATCHES_PER_WORKER per worker."""
+    # Rounded down: 20 items on 2 workers are 10 batches of 2 (5 each), not 7 of 3, which
+    # leave one worker a whole batch longer (20 % on Fig. 17 at N = 20).
+    size = max(1, count // (BATCHES_PER_WORKER * max(1, workers)))
     if largest_batch is not None:
         size = min(size, max(1, int(largest_batch)))
     return [range(i, min(i + size, count)) for i in range(0, count, size)]
@@ -110,7 +111,7 @@ class Executor:
             ``on_result(index, result)``, called in this process as each item finishes
             (completion order; a batch's items together); default None.
         largest_batch : int, optional
-            Most items per task; default None, about :data:`BATCHES_PER_WORKER` batches per
+            Most items per task; default None, at least :data:`BATCHES_PER_WORKER` batches per
             worker. 1 makes every item reach `on_result` as soon as it is done (an
             interruption then loses only the items under way).
 
