@@ -17,7 +17,7 @@ from regensus.solvers.merit import FLAT_NAMES
 R = "harvester.load_resistance_ohm"
 C = "vehicle.shock_damping_n_s_per_m"
 ROAD = ("--road-class", "C", "--speed", "20")
-VARY = ("--vary", f"{R}=1:100:5:log", "--vary", f"{C}=200:900:5")
+VARY = ("--vary", f"{R}=1:100:log", "--vary", f"{C}=200:900")  # bounds
 A_W = "weighted_acceleration_rms_m_per_s2"
 P = "harvested_power_w"
 OPT = ("optimize", "--model", "quarter", *VARY, *ROAD, "--workers", "1", "--quiet")
@@ -127,12 +127,56 @@ def test_a_failed_write_leaves_nothing(capsys, tmp_path, monkeypatch):
      "max_evaluations = 0"),
     (("--model", "quarter", *VARY, "--objective", f"max:{P}", "--max-evaluations", "1000000000000",
       *ROAD), "max_evaluations = 1000000000000: must be at most"),
+    (("--model", "quarter", *VARY, "--objective", f"max:{P}", "--constraint",
+      "pitch_acceleration_rms_rad_per_s2<=baseline", *ROAD),
+     "--constraint = 'pitch_acceleration_rms_rad_per_s2<=baseline': must name a figure the "
+     "quarter model has"),
+    (("--model", "quarter", "--vary", f"{R}=1,2,5", "--objective", f"max:{P}", *ROAD),
+     f"--vary = '{R}=1,2,5': must be a range LOW:HIGH[:log] for the optimizer (its bounds; "
+     "a list of values is for regensus sweep)"),
+    (("--model", "quarter", "--vary", "harvester.transmission=1:2", "--objective", f"max:{P}",
+      *ROAD), "--vary = 'harvester.transmission': must name a numeric parameter"),
+    (("--model", "quarter", "--vary", f"{R}=1e-300:1e300:log", "--objective", f"max:{P}",
+      *ROAD), "must have bounds inside the valid range [0.001, 1e+06] ohm"),
+    (("--model", "quarter", "--vary", f"{R}=1:20", "--set", f"{R}=5", "--objective", f"max:{P}",
+      *ROAD), "must vary a parameter not also given to --set"),
+    (("--model", "quarter", *VARY, "--objective", f"max:{P}", "--objective", f"min:{P}", *ROAD),
+     "must name two different figures"),
+    (("--model", "quarter", "--cycle", "NEDC", "--road-class", "C", "--realizations",
+      "1000000000", "--vary", f"{R}=5:20", "--objective", f"max:{P}"),
+     "realizations = 1000000000: must be at most "),
 ])
 def test_bad_input_is_one_line(capsys, tmp_path, args, message):
     code, stdout, err = run(capsys, "optimize", *args, "--out", tmp_path / "out")
     assert (code, stdout) == (2, "")
     assert err.startswith("regensus: error: ") and message in err, err
     assert len(err.splitlines()) == 1 and "Traceback" not in err
-    # no file (a figure the model lacks is found at the baseline, after the pieces
-    # directory was made in --out: an empty directory may be left)
-    assert not [p for p in (tmp_path / "out").rglob("*") if p.is_file()]
+    # Refused before any work: nothing written, not even the --out directory (a figure the
+    # model lacks was once found at the baseline, after its piece was saved in --out).
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_sweeps_n_is_accepted_with_a_warning_and_changes_nothing(capsys):
+    base = ("optimize", "--model", "quarter", *ROAD, "--workers", "1", "--objective",
+            f"max:{P}", "--max-evaluations", "25", "--json")
+    plain = run_json(capsys, *base, "--vary", f"{R}=1:100:log")
+    code, stdout, err = run(capsys, *base[:-1], "--vary", f"{R}=1:100:7:log")
+    assert code == 0
+    assert err.splitlines() == [f"regensus: warning: --vary {R}=1:100:7:log: N = 7 is not used "
+                                f"by the optimizer (it searches between 1.0 and 100.0 at "
+                                f"points of its own)"]
+    gridded = run_json(capsys, *base, "--vary", f"{R}=1:100:7:log")
+    assert gridded["warnings"] == [err.splitlines()[0].removeprefix("regensus: warning: ")]
+    assert plain["warnings"] == []
+    assert gridded["best"] == plain["best"] and gridded["varied"] == plain["varied"]
+
+
+def test_help_says_what_the_seed_seeds_and_what_resume_saves(capsys):
+    text = {c: " ".join(run(capsys, c, "--help")[1].split()) for c in ("sweep", "optimize", "cycle")}
+    assert "--vary SECTION.KEY=LOW:HIGH[:log]" in text["optimize"]
+    assert "--seed INTEGER Seed of the optimizer, on every scenario, and for --cycle of the roads" in text["optimize"]
+    assert "--seed INTEGER Cycle: seed of the roads" in text["sweep"]
+    assert "Save each finished design in DIR" in text["sweep"]
+    assert "Save each finished evaluation" in text["optimize"]
+    assert "road realizations" not in text["optimize"].split("--resume")[1]
+    assert "Save finished road realizations in DIR" in text["cycle"]  # unchanged there

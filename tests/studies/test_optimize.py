@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from regensus.errors import InputError
-from regensus.studies.design import FIGURE_NAMES, Scenario, sweep
+from regensus.errors import InputError, ParameterError
+from regensus.studies.design import FIGURE_NAMES, Scenario, Variation, sweep
 from regensus.studies.executor import LocalExecutor, use_executor
 from regensus.studies.optimize import Constraint, Objective, optimize
 from regensus.studies.pareto import dominates
@@ -94,7 +94,23 @@ def test_two_objectives_give_a_feasible_non_dominated_front():
     (lambda: optimize(VARY, RANDOM, "min:pitch_acceleration_rms_rad_per_s2", model="quarter",
                       max_evaluations=100), "must name a figure the quarter model has"),
     (lambda: optimize(["harvester.gear_ratio=20"], RANDOM, "max:harvested_power_w"),
+     "--vary = 'harvester.gear_ratio=20': must be a range LOW:HIGH[:log] for the optimizer"),
+    (lambda: optimize([Variation("harvester.gear_ratio", (20.0,))], RANDOM,
+                      "max:harvested_power_w"),
      "--vary = 'harvester.gear_ratio': must span a range to optimize over"),
+    (lambda: optimize(["harvester.gear_ratio=20,30"], RANDOM, "max:harvested_power_w"),
+     "a list of values is for regensus sweep"),
+    (lambda: optimize(["harvester.load_resistance_ohm=1e-300:1e300:log"], RANDOM,
+                      "max:harvested_power_w"),
+     "must have bounds inside the valid range [0.001, 1e+06] ohm"),
+    (lambda: optimize(["harvester.load_resistance_ohm=5:5"], RANDOM, "max:harvested_power_w"),
+     "must have LOW < HIGH"),
+    (lambda: optimize(["harvester.transmission=1:2"], RANDOM, "max:harvested_power_w"),
+     "--vary = 'harvester.transmission': must name a numeric parameter"),
+    (lambda: optimize(VARY, RANDOM, "max:harvested_power_w", ["roll_acceleration_rms_rad_per_s2"
+                                                               "<=1"], model="half"),
+     "--constraint = 'roll_acceleration_rms_rad_per_s2<=1.0': must name a figure the half "
+     "model has"),
     (lambda: optimize(VARY, RANDOM, "max:harvested_power_w", max_evaluations=10),
      "max_evaluations = 10: must be at least 21"),
     (lambda: optimize(VARY, RANDOM, "max:harvested_power_w", max_evaluations=10**9),
@@ -103,7 +119,7 @@ def test_two_objectives_give_a_feasible_non_dominated_front():
      "must name two different figures"),
 ])
 def test_bad_input_is_one_line(call, message):
-    with pytest.raises(InputError) as info:
+    with pytest.raises((InputError, ParameterError)) as info:
         call()
     assert message in str(info.value) and "\n" not in str(info.value)
 
@@ -153,3 +169,53 @@ def test_an_interrupted_optimization_replays_its_saved_batches(tmp_path):
     resumed = run(lambda done, total: seen.append(done))
     assert resumed.to_dict() == whole.to_dict()
     assert seen[:2] == [1, 21]  # the saved baseline, then the saved population at once
+
+
+def test_bounds_are_low_high_and_a_sweeps_n_is_only_warned_about():
+    from regensus.studies.design import check_bounds
+
+    warnings: list = []
+    (plain, log, gridded) = check_bounds(["harvester.gear_ratio=10:40",
+                                          "harvester.load_resistance_ohm=1:100:log",
+                                          "vehicle.shock_damping_n_s_per_m=0:1000:6"],
+                                         warnings=warnings)
+    assert plain.bounds == (10.0, 40.0) and not plain.log
+    assert log.bounds == (1.0, 100.0) and log.log
+    assert gridded.bounds == (0.0, 1000.0) and not gridded.log
+    assert warnings == ["--vary vehicle.shock_damping_n_s_per_m=0:1000:6: N = 6 is not used by "
+                        "the optimizer (it searches between 0.0 and 1000.0 at points of its "
+                        "own)"]
+    # The same search from the bounds alone as from a sweep's grid over them.
+    with _local(1):
+        runs = [optimize(vary, RANDOM, "max:harvested_power_w", model="quarter",
+                         max_evaluations=25)
+                for vary in (["harvester.load_resistance_ohm=1:100:log"],
+                             ["harvester.load_resistance_ohm=1:100:7:log"])]
+    assert runs[0].best_parameters == runs[1].best_parameters
+    assert runs[1].warnings and not runs[0].warnings
+
+
+def test_a_figure_the_model_lacks_is_refused_before_any_evaluation(monkeypatch):
+    def never(*_args, **_kwargs):
+        raise AssertionError("a design was evaluated")
+
+    monkeypatch.setattr(Scenario, "evaluate", never)
+    monkeypatch.setattr(Scenario, "evaluate_models", never)
+    with pytest.raises(InputError, match="must name a figure the quarter model has"):
+        optimize(VARY, RANDOM, "max:pitch_acceleration_rms_rad_per_s2", model="quarter")
+    with pytest.raises(InputError, match="--constraint = 'pitch_acceleration"):
+        optimize(VARY, RANDOM, "max:harvested_power_w",
+                 ["pitch_acceleration_rms_rad_per_s2<=baseline"], model="quarter")
+
+
+def test_an_optimization_with_no_valid_design_is_refused():
+    # A centre of gravity behind the rear axle (wheelbase 3.2 m) breaks a rule across
+    # parameters in every design of the bounds.
+    with _local(1), pytest.raises(ParameterError) as info:
+        optimize(["vehicle.cog_to_front_axle_m=3.3:4"], RANDOM, "max:harvested_power_w",
+                 model="quarter", max_evaluations=12)
+    message = str(info.value)
+    assert message.startswith("--vary = 'vehicle.cog_to_front_axle_m=3.3:4.0': must hold valid "
+                              "designs (all ")
+    assert "evaluated are invalid; the first: vehicle.cog_to_front_axle_m = " in message
+    assert "\n" not in message

@@ -11,6 +11,8 @@ over road realizations (``--cycle FTP-75 --road-class C --realizations N``: Mont
 
 from __future__ import annotations
 
+import functools
+
 import click
 
 from regensus import checks
@@ -24,13 +26,28 @@ __all__ = ["optimize", "sweep"]
 SCENARIO_CHOICES = "--road-class C --speed V, --sine --speed V, or --cycle NAME --road-class C"
 
 
-def scenario_options(func):
+#: ``--seed``'s help: a sweep's seeds a cycle's roads only; an optimization's also its optimizer.
+SEED_HELP = {"sweep": "Cycle: seed of the roads, the same for every design (default 1).",
+             "optimize": "Seed of the optimizer, on every scenario, and for --cycle of the "
+                         "roads, the same for every design (default 1)."}
+
+#: ``--resume``'s help for the design commands: they save designs, not road realizations.
+RESUME_HELP = {"sweep": "Save each finished design in DIR and continue from those already "
+                        "there (after Ctrl-C or a killed run).",
+               "optimize": "Save each finished evaluation (batch by batch of the optimizer) "
+                           "in DIR and continue from those already there: a rerun replays "
+                           "them (after Ctrl-C or a killed run)."}
+
+
+def scenario_options(func, command: str = "sweep"):
     """Attach the options of the three scenarios (random road, sine road, cycle).
 
     Parameters
     ----------
     func : callable
         The command function; it receives every option below by name.
+    command : {"sweep", "optimize"}, optional
+        Whose ``--seed`` help to give (:data:`SEED_HELP`); default ``"sweep"``.
 
     Returns
     -------
@@ -52,8 +69,7 @@ def scenario_options(func):
                           "realizations (Monte Carlo)."),
         click.option("--realizations", type=int, default=None,
                      help="Cycle: road realizations (>= 2; default 20)."),
-        click.option("--seed", type=int, default=None,
-                     help="Cycle: seed of the roads, the same for every design (default 1)."),
+        click.option("--seed", type=int, default=None, help=SEED_HELP[command]),
         click.option("--step", "step_s", type=float, default=None,
                      help="Cycle: simulation step [s] (default and at most 1.25e-3)."),
         click.option("--confidence", type=float, default=None,
@@ -173,6 +189,20 @@ def _baseline_values(parameters, variations) -> dict:
         value = data.get(section, {}).get(key)
         values[v.key] = float(value) if isinstance(value, (int, float)) else None
     return values
+
+
+def _parse_bounds(ctx, texts) -> tuple:
+    """The optimizer's ``--vary`` texts as bounds; a sweep's N is warned about at once."""
+    from regensus.studies.design import check_bounds
+
+    if not texts:
+        raise not_given("--vary", "must be given at least once, e.g. --vary "
+                        "harvester.load_resistance_ohm=1:100:log")
+    fixed = [a.partition("=")[0].strip() for a in ctx.assignments]
+    warnings: list = []
+    varied = check_bounds(texts, fixed, warnings)
+    ctx.warn(warnings)
+    return varied
 
 
 def _parse_variations(ctx, texts) -> tuple:
@@ -343,9 +373,10 @@ def _write_sweep_files(out, result, base: dict, data: dict) -> str:
 @click.command()
 @click.option("--model", "model_name", type=MODEL_OPTION, default="full", show_default=True,
               help="The one model whose design is optimized.")
-@click.option("--vary", "variations", multiple=True, metavar="SECTION.KEY=LOW:HIGH:N[:log]",
-              help="A parameter the optimizer varies between LOW and HIGH (in log space with "
-                   ":log; N is the grid a sweep would use, not a limit here). Repeatable.")
+@click.option("--vary", "variations", multiple=True, metavar="SECTION.KEY=LOW:HIGH[:log]",
+              help="A numeric parameter the optimizer varies between the bounds LOW and HIGH "
+                   "(in log space with :log). A sweep's LOW:HIGH:N[:log] is accepted with a "
+                   "warning that N is not used; a list is refused. Repeatable.")
 @click.option("--objective", "objectives", multiple=True, metavar="max|min:NAME",
               help="What to optimize, e.g. max:harvested_power_w (once, or twice for a "
                    "Pareto front of the two).")
@@ -354,7 +385,7 @@ def _write_sweep_files(out, result, base: dict, data: dict) -> str:
                    "value of the unmodified parameters). Repeatable.")
 @click.option("--max-evaluations", type=int, default=None,
               help="Most designs the optimizer evaluates (default: its own budget).")
-@scenario_options
+@functools.partial(scenario_options, command="optimize")
 @click.option("--quiet", is_flag=True, help="No progress line.")
 @common_options
 @executor_options
@@ -391,7 +422,7 @@ def optimize(ctx, model_name, variations, objectives, constraints, max_evaluatio
         raise checks.invalid("--model", model_name, "must be one model (quarter, half or "
                              "full): an optimum is a design of one model (regensus sweep "
                              "--model all compares the models)")
-    varied = _parse_variations(ctx, variations)
+    varied = _parse_bounds(ctx, variations)
     if not objectives or len(objectives) > 2:
         raise checks.invalid("--objective", list(objectives), "must be given once (one "
                              "optimum) or twice (a Pareto front), e.g. --objective "
@@ -494,3 +525,15 @@ def _write_optimize_files(out, result, variations, data: dict) -> str:
     save_figure(fig, out / "optimize_front.png")
     close(fig)
     return f"wrote optimize.json, optimize_front.csv and optimize_front.png to {out}"
+
+
+def _say_what_resume_saves() -> None:
+    """``--resume``'s help on sweep and optimize: they save designs and evaluations, not the
+    road realizations of the shared option's help."""
+    for command in (sweep, optimize):
+        for param in command.params:
+            if param.name == "resume":
+                param.help = RESUME_HELP[command.name]
+
+
+_say_what_resume_saves()

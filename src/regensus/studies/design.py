@@ -34,11 +34,12 @@ from regensus.studies.design_runs import SweepWork, check_sweep_work, run_design
 from regensus.studies.executor import active_executor
 from regensus.studies.pareto import pareto_front
 from regensus.studies.scenario import FIGURE_NAMES, FIGURE_SENSES, Scenario, check_models
-from regensus.studies.variation import (MAX_VARIATION_POINTS, Variation, check_variations,
-                                        design_parameters)
+from regensus.studies.variation import (MAX_VARIATION_POINTS, Variation, check_bounds,
+                                        check_variations, design_parameters)
 
 __all__ = ["FIGURE_NAMES", "FIGURE_SENSES", "MAX_VARIATION_POINTS", "Scenario", "SweepResult",
-           "SweepWork", "Variation", "check_sweep_work", "check_variations", "design_parameters",
+           "SweepWork", "Variation", "check_bounds", "check_sweep_work", "check_variations",
+           "design_parameters",
            "pareto_front", "sweep", "sweep_work"]
 
 
@@ -171,21 +172,20 @@ class SweepResult:
 @dataclass(frozen=True)
 class _DesignTask:
     """One design evaluated on the scenario for every model (picklable: it goes to the
-    workers); None is the baseline. Returns the figures, shape (models, 13) with NaN where
-    a model lacks one, or the one-line reason the scenario cannot evaluate the design."""
+    workers): its checked parameters, sent with the task so they are built once; None is
+    the baseline. Returns the figures, shape (models, 13) with NaN where a model lacks one,
+    or the one-line reason the scenario cannot evaluate the design."""
 
     scenario: Scenario
     models: tuple
     parameters: ParameterSet
-    keys: tuple
 
-    def __call__(self, values):
+    def __call__(self, design: ParameterSet | None):
         try:
-            params = (self.parameters if values is None
-                      else design_parameters(self.parameters, self.keys, values))
+            params = self.parameters if design is None else design
             figures = self.scenario.evaluate_models(params, self.models)
         except RegensusError as exc:
-            if values is None:
+            if design is None:
                 raise
             return str(exc)
         return np.array([[np.nan if figures[m][n] is None else figures[m][n]
@@ -233,13 +233,14 @@ def sweep(variations, scenario: Scenario, models=("quarter", "half", "full"),
     names = check_models(models)
     params = parameters if parameters is not None else ParameterSet()
     workers = active_executor().workers
-    check_sweep_work(sweep_work(variations, scenario, names, params, workers))
+    check_sweep_work(sweep_work(variations, scenario, names, params, workers),
+                     scenario=scenario, models=names, parameters=params)
     keys = tuple(v.key for v in variations)
     designs = list(itertools.product(*(v.values for v in variations)))
-    reasons = {}
+    reasons, checked = {}, {}
     for index, values in enumerate(designs):
         try:
-            design_parameters(params, keys, values)
+            checked[index] = design_parameters(params, keys, values)
         except ParameterError as exc:
             reasons[index] = str(exc)
     if len(reasons) == len(designs):
@@ -247,10 +248,11 @@ def sweep(variations, scenario: Scenario, models=("quarter", "half", "full"),
                              f"must leave at least one valid design (all {len(designs)} are "
                              f"invalid; the first: {reasons[0]})", ParameterError)
     valid = [i for i in range(len(designs)) if i not in reasons]
-    items = [designs[i] for i in valid] + [None]  # the baseline last
+    items = [checked.pop(i) for i in valid] + [None]  # the baseline last
     # A cycle's design is costly: each one saved the moment it is done.
-    results = run_designs(_DesignTask(scenario, names, params, keys), items, store,
-                          scenario.seed, progress, 1 if scenario.kind == "cycle" else None)
+    results = run_designs(_DesignTask(scenario, names, params), items, store,
+                          scenario.seed, progress, 1 if scenario.kind == "cycle" else None,
+                          noun="designs")
     baseline = results.pop()
     for i, value in zip(valid, results):
         if not isinstance(value, np.ndarray):

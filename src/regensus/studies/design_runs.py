@@ -13,6 +13,7 @@ missing ones only.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from regensus import checks
-from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES
+from regensus.limits import MAX_MEMORY_BYTES, MAX_TOTAL_SAMPLES, largest_fitting
 from regensus.parameters import ParameterSet
 from regensus.studies.executor import active_executor
 from regensus.studies.scenario import Scenario, check_models, evaluation_samples
@@ -124,8 +125,12 @@ def sweep_work(variations, scenario: Scenario, models, parameters: ParameterSet 
     return SweepWork(designs, len(names), evaluation_samples(scenario, names, params), workers)
 
 
-def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "designs") -> SweepWork:
-    """Refuse a sweep beyond the work limits, naming the most designs that fit.
+def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "designs",
+                     scenario: Scenario | None = None, models=(),
+                     parameters: ParameterSet | None = None, fewest: int = 1) -> SweepWork:
+    """Refuse a sweep beyond the work limits, naming the most designs that fit, or for a
+    cycle whose realizations leave room for fewer than `fewest` designs, the most
+    realizations that fit (each design runs its own Monte Carlo over them).
 
     Parameters
     ----------
@@ -135,6 +140,16 @@ def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "design
         The ``NAME`` of the message; default ``"designs"``.
     noun : str, optional
         What the designs are in the message; default ``"designs"``.
+    scenario : Scenario, optional
+        The scenario; a cycle's realizations are named when they are what must be cut.
+        Default None (the designs are named).
+    models : sequence of str, optional
+        The models of each design (with `scenario`).
+    parameters : ParameterSet, optional
+        The base parameters (with `scenario`); default the paper's.
+    fewest : int, optional
+        The fewest designs the request needs (1 for a sweep; the baseline and one
+        population for an optimizer, with ``work.extra = 0``); default 1.
 
     Returns
     -------
@@ -144,23 +159,55 @@ def check_sweep_work(work: SweepWork, what: str = "designs", noun: str = "design
     Raises
     ------
     InputError
-        ``designs = N: must be at most M for this request (...)``.
+        ``designs = N: must be at most M for this request (...)``, or ``realizations = N:
+        must be at most M for ...`` when not even `fewest` designs fit.
     """
     if work.fits:
         return work
     by_samples = MAX_TOTAL_SAMPLES // max(1, work.samples_per_design) - work.extra
     by_memory = MAX_MEMORY_BYTES // (work.models * BYTES_PER_ROW) - work.extra
     most = max(0, min(by_samples, by_memory))
+    if most < fewest and scenario is not None and scenario.kind == "cycle":
+        raise _too_many_realizations(work, scenario, models, parameters, fewest, noun)
     raise checks.invalid(what, work.designs, f"must be at most {most} for this request "
                          f"({work.designs} {noun} x {work.models} model(s) are about "
                          f"{work.total_samples:.2g} samples' worth, {work.text().split(': ')[1]}, "
-                         f"and need about {format_bytes(work.peak_memory_bytes)}; the limits are "
-                         f"{MAX_TOTAL_SAMPLES:.2g} samples and {format_bytes(MAX_MEMORY_BYTES)})")
+                         f"and need about {format_bytes(work.peak_memory_bytes)}; "
+                         f"{_LIMITS})")
+
+
+_LIMITS = (f"the limits are {MAX_TOTAL_SAMPLES:.2g} samples and "
+           f"{format_bytes(MAX_MEMORY_BYTES)}")
+
+
+def _too_many_realizations(work: SweepWork, scenario: Scenario, models, parameters,
+                           fewest: int, noun: str) -> Exception:
+    """The error of a cycle whose realizations leave no room for `fewest` designs: the most
+    realizations that fit them (as ``regensus cycle`` names its own)."""
+    params = parameters if parameters is not None else ParameterSet()
+
+    def least(n: int) -> SweepWork:
+        return dataclasses.replace(work, designs=fewest,
+                                   samples_per_design=evaluation_samples(scenario, models,
+                                                                         params, n))
+
+    n = scenario.realizations
+    what = (f"one design and the baseline" if fewest == 1 and work.extra == 1
+            else f"the fewest {noun} of this request ({fewest + work.extra})")
+    cost = (f"each design runs its own Monte Carlo over the {n} realizations: {what} are "
+            f"about {least(n).total_samples:.2g} samples' worth, "
+            f"{least(n).text().split(': ')[1]}; {_LIMITS}")
+    largest = largest_fitting(lambda k: least(k).fits, 2, n)
+    if largest >= 2:
+        return checks.invalid("realizations", n, f"must be at most {largest} for this request "
+                              f"({cost})")
+    return checks.invalid("realizations", n, f"must be 2 or more, and even 2 do not fit "
+                          f"({cost}): a shorter cycle or a coarser --step would")
 
 
 def run_designs(task: Callable, items: list, store=None, seed: int = 0,
                 progress: Callable[[int, int], None] | None = None,
-                largest_batch: int | None = None) -> list:
+                largest_batch: int | None = None, noun: str = "designs") -> list:
     """``task(item)`` for every item through the active executor, each result saved in the
     pieces store as it finishes (keyed by its index) and loaded from it instead of run again.
 
@@ -179,6 +226,9 @@ def run_designs(task: Callable, items: list, store=None, seed: int = 0,
     largest_batch : int, optional
         Most items per task (1 for costly items: each is saved the moment it finishes);
         default the executor's batching.
+    noun : str, optional
+        What the items are, in the pieces' messages (``"12 of 40 designs saved in DIR"``);
+        default ``"designs"``.
 
     Returns
     -------
@@ -188,7 +238,7 @@ def run_designs(task: Callable, items: list, store=None, seed: int = 0,
     from regensus.studies.pieces import active_store
 
     store = active_store() if store is None else store
-    pieces = store.open_run(seed, len(items)) if store is not None else None
+    pieces = store.open_run(seed, len(items), noun=noun) if store is not None else None
     results: list = [None] * len(items)
     if pieces is not None:
         for k, value in pieces.load().items():

@@ -34,12 +34,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from regensus import checks
-from regensus.errors import InputError, RegensusError
+from regensus.errors import InputError, ParameterError, RegensusError
 from regensus.parameters import ParameterSet
 from regensus.studies.design_runs import SweepWork, check_sweep_work, run_designs
 from regensus.studies.objectives import Constraint, Objective, violation
-from regensus.studies.scenario import FIGURE_NAMES, Scenario, check_models, evaluation_samples
-from regensus.studies.variation import check_variations, design_parameters
+from regensus.studies.scenario import (FIGURE_NAMES, Scenario, check_models, evaluation_samples,
+                                       figures_of_model)
+from regensus.studies.variation import check_bounds, design_parameters
 
 __all__ = ["DEFAULT_MAX_EVALUATIONS", "DEFAULT_POPULATION_PER_VARIABLE", "Constraint", "Objective",
            "OptimizationResult", "optimize"]
@@ -88,6 +89,8 @@ class OptimizationResult:
         What was optimized.
     constraints : tuple of Constraint
         The bounds.
+    warnings : tuple of str
+        One line each: a variation's N that the optimizer did not use.
     """
 
     best_parameters: dict
@@ -99,6 +102,7 @@ class OptimizationResult:
     model: str
     objectives: tuple = ()
     constraints: tuple = ()
+    warnings: tuple = ()
 
     def to_dict(self) -> dict:
         """The result as JSON-able data: ``best`` {``parameters``, ``figures``}, ``baseline``
@@ -183,7 +187,7 @@ class _Records:
 
         costly = self.evaluation.scenario.kind == "cycle"  # each saved as soon as done
         rows = run_designs(self.evaluation, list(points), self.store, self.seed, shown,
-                           1 if costly else None)
+                           1 if costly else None, noun="evaluations")
         self.points += [None if p is None else np.asarray(p, dtype=float) for p in points]
         self.rows += [np.asarray(r, dtype=float) for r in rows]
         return rows
@@ -199,11 +203,14 @@ class _Records:
         return dict(zip(self.evaluation.keys, values))
 
 
-def _check_figures(names, baseline: dict, model: str, option: str) -> None:
+def _check_figures(names, model: str, params: ParameterSet, option: str) -> None:
+    """Refuse a figure the model lacks, before anything is evaluated or saved."""
+    has = figures_of_model(model, params)
     for name, text in names:
-        if baseline[name] is None:
+        if name not in has:
             raise checks.invalid(option, text, f"must name a figure the {model} model has "
-                                 f"({name} is not one of its figures)")
+                                 f"({name} is not one of its figures; it has "
+                                 f"{', '.join(has)})")
 
 
 def _energy(objective: Objective, constraints, records: _Records, k: int, baseline: dict) -> float:
@@ -249,7 +256,9 @@ def _check_budget(max_evaluations, population: int, scenario: Scenario, model: s
         raise checks.invalid("max_evaluations", n, f"must be at least {population + 1} (the "
                              f"baseline and one population of {population})")
     cost = evaluation_samples(scenario, (model,), params)
-    check_sweep_work(SweepWork(n, 1, cost, extra=0), what="max_evaluations", noun="evaluations")
+    check_sweep_work(SweepWork(n, 1, cost, extra=0), what="max_evaluations", noun="evaluations",
+                     scenario=scenario, models=(model,), parameters=params,
+                     fewest=population + 1)
     return n
 
 
@@ -262,7 +271,9 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
     Parameters
     ----------
     variations : Variation, str or sequence of them
-        The varied parameters: each one's smallest and largest value are its bounds (a log
+        The varied parameters: texts are bounds ``section.key=LOW:HIGH[:log]``
+        (:meth:`Variation.from_bounds_text`; a sweep's N is not used, and said so in the
+        result's warnings), a Variation is bounded by its smallest and largest value (a log
         range is searched in log space); each must span a range.
     scenario : Scenario
         What each design is evaluated on.
@@ -297,7 +308,8 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
     """
     from regensus.studies.montecarlo import check_seed
 
-    variations = check_variations(variations)
+    warnings: list = []
+    variations = check_bounds(variations, warnings=warnings)
     objectives = _objectives(objectives)
     constraints = tuple(c if isinstance(c, Constraint) else Constraint.from_text(c)
                         for c in ((constraints,) if isinstance(constraints, (str, Constraint))
@@ -307,6 +319,8 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
     (model,) = check_models((model,))
     seed = check_seed(seed)
     params = parameters if parameters is not None else ParameterSet()
+    _check_figures([(o.name, o.text) for o in objectives], model, params, "--objective")
+    _check_figures([(c.name, c.text) for c in constraints], model, params, "--constraint")
     bounds = _search_bounds(variations)
     population = _population(len(variations), len(objectives))
     budget = _check_budget(max_evaluations, population, scenario, model, params)
@@ -315,8 +329,6 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
     records = _Records(evaluation, store, seed, budget, progress)
     records.evaluate([None])
     baseline = records.figures(0)
-    _check_figures([(o.name, o.text) for o in objectives], baseline, model, "--objective")
-    _check_figures([(c.name, c.text) for c in constraints], baseline, model, "--constraint")
     if len(objectives) == 1:
         best = _differential_evolution(objectives[0], constraints, records, bounds, population,
                                        seed, baseline)
@@ -326,10 +338,27 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
 
         best, front = nsga2_front(objectives, constraints, records, bounds, population, seed,
                                   baseline)
-    met = records.rows[best][-1] == 1.0 and violation(constraints, records.figures(best),
-                                                       baseline) == 0
+    if records.rows[best][-1] != 1.0:
+        raise _no_valid_design(records, variations)
+    met = violation(constraints, records.figures(best), baseline) == 0
     return OptimizationResult(records.parameters(best), records.figures(best), baseline,
-                              records.count, bool(met), front, model, objectives, constraints)
+                              records.count, bool(met), front, model, objectives, constraints,
+                              tuple(warnings))
+
+
+def _no_valid_design(records: _Records, variations) -> Exception:
+    """The error of an optimization that evaluated no valid design: the first one's reason."""
+    evaluation = records.evaluation
+    try:
+        design_parameters(evaluation.parameters, evaluation.keys,
+                          evaluation.values(records.points[1]))
+        reason = "the scenario cannot evaluate them"
+    except RegensusError as exc:
+        reason = f"the first: {exc}"
+    return checks.invalid("--vary", " ".join(f"{v.key}={v.bounds[0]!r}:{v.bounds[1]!r}"
+                                             for v in variations),
+                          f"must hold valid designs (all {records.count - 1} evaluated are "
+                          f"invalid; {reason})", ParameterError)
 
 
 def _objectives(objectives) -> tuple:

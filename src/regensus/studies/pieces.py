@@ -71,12 +71,16 @@ class RunPieces:
         ``run-K`` inside the store.
     n : int
         Realizations of the run.
+    noun : str, optional
+        What its pieces are, in messages; default ``"realizations"``.
     """
 
-    def __init__(self, store: RealizationStore, directory: Path, n: int) -> None:
+    def __init__(self, store: RealizationStore, directory: Path, n: int,
+                 noun: str = "realizations") -> None:
         self.store = store
         self.directory = directory
         self.n = n
+        self.noun = noun
         self.saved = 0
         self.manifest = {}
         self.shape = None  # of the pieces loaded: every piece of a run has one shape
@@ -205,7 +209,7 @@ class RealizationStore:
             raise checks.invalid(self.name, directory, "must be a new or empty directory, or "
                                  "one holding a regensus run's pieces (it holds other files)")
 
-    def open_run(self, seed: int, n: int) -> RunPieces:
+    def open_run(self, seed: int, n: int, noun: str = "realizations") -> RunPieces:
         """The pieces of the next Monte Carlo run of the request (the K-th call: ``run-K``).
 
         Parameters
@@ -214,6 +218,9 @@ class RealizationStore:
             The run's seed.
         n : int
             Its realizations.
+        noun : str, optional
+            What its pieces are, in the messages (``"designs"`` of a sweep); default
+            ``"realizations"``.
 
         Returns
         -------
@@ -230,7 +237,7 @@ class RealizationStore:
             if saved != expected:
                 raise checks.invalid(self.name, self.directory, "must hold the pieces of this "
                                      f"same run ({directory.name} is of {saved}, not {expected})")
-        pieces = RunPieces(self, directory, int(n))
+        pieces = RunPieces(self, directory, int(n), noun)
         pieces.manifest = expected
         self.runs.append(pieces)
         return pieces
@@ -302,9 +309,17 @@ class RealizationStore:
         plain = not any(c in where for c in " '\"$")
         return f"--resume {where if plain else repr(where)}"
 
+    def _noun(self) -> str:
+        """What the pieces are: the runs' noun (``"realizations"`` unless they say)."""
+        nouns = {p.noun for p in self.runs}
+        return nouns.pop() if len(nouns) == 1 else "pieces"
+
     def interrupted_text(self) -> str:
         """What an interruption leaves: ``37 of 100 realizations saved in DIR; continue with
-        --resume DIR``, or ``""`` when nothing was saved (the store is then removed).
+        --resume DIR`` (the runs' noun: ``designs`` of a sweep), or ``""`` when nothing was
+        saved (the store is then removed). Pieces of several runs of a noun other than
+        realizations (an optimizer's batches) are counted without a total:
+        ``412 evaluations saved in DIR (11 batches); ...``.
 
         Returns
         -------
@@ -313,8 +328,12 @@ class RealizationStore:
         if self._directory is None or self.saved == 0:
             self.remove()
             return ""
-        return (f"{self.saved} of {self.total} realizations saved in {self._directory}; "
-                f"continue with {self._resume_option()}")
+        noun = self._noun()
+        if noun == "realizations" or len(self.runs) == 1:
+            count = f"{self.saved} of {self.total} {noun} saved in {self._directory}"
+        else:
+            count = f"{self.saved} {noun} saved in {self._directory} ({len(self.runs)} batches)"
+        return f"{count}; continue with {self._resume_option()}"
 
     def kept_text(self) -> str:
         """After a failed run: ``37 realizations kept in DIR; the same command or --resume DIR
@@ -327,7 +346,7 @@ class RealizationStore:
         if self._directory is None or self.saved == 0:
             self.remove()
             return ""
-        return (f"{self.saved} realizations kept in {self._directory}; the same command or "
+        return (f"{self.saved} {self._noun()} kept in {self._directory}; the same command or "
                 f"{self._resume_option()} continues from them")
 
 

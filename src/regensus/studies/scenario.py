@@ -31,7 +31,7 @@ from regensus.parameters import ParameterSet
 from regensus.solvers.merit import FLAT_NAMES, expected_merit, sine_road_merit
 
 __all__ = ["FIGURE_NAMES", "FIGURE_SENSES", "SCENARIO_KINDS", "Scenario", "check_models",
-           "evaluation_samples"]
+           "evaluation_samples", "figures_of_model"]
 
 #: The 13 flat figures of merit, one name each in tables, objectives, constraints and JSON.
 FIGURE_NAMES = FLAT_NAMES
@@ -292,7 +292,30 @@ class Scenario:
         return figures
 
 
-def evaluation_samples(scenario: Scenario, models, parameters: ParameterSet) -> int:
+def figures_of_model(model_name: str, parameters: ParameterSet | None = None) -> tuple:
+    """The flat figures `model_name` has (the quarter model has no pitch or roll, the half
+    model no roll), known from its body freedoms before anything is evaluated.
+
+    Parameters
+    ----------
+    model_name : {"quarter", "half", "full"}
+        The model.
+    parameters : ParameterSet, optional
+        Its parameters; default the paper's.
+
+    Returns
+    -------
+    tuple of str
+        The names of :data:`FIGURE_NAMES` it has, in order.
+    """
+    (name,) = check_models((model_name,))
+    dofs = build_model(name, parameters if parameters is not None else ParameterSet()).body_dofs
+    lacking = {"pitch_acceleration_rms_rad_per_s2": "pitch", "roll_acceleration_rms_rad_per_s2": "roll"}
+    return tuple(n for n in FIGURE_NAMES if n not in lacking or lacking[n] in dofs)
+
+
+def evaluation_samples(scenario: Scenario, models, parameters: ParameterSet,
+                       realizations: int | None = None) -> int:
     """The cost of evaluating one design on `scenario` in the work limits' samples.
 
     Parameters
@@ -303,6 +326,8 @@ def evaluation_samples(scenario: Scenario, models, parameters: ParameterSet) -> 
         The models evaluated for each design.
     parameters : ParameterSet
         The parameters (a cycle's road length and wheel positions depend on them).
+    realizations : int, optional
+        A cycle's road realizations per design; default the scenario's.
 
     Returns
     -------
@@ -319,7 +344,8 @@ def evaluation_samples(scenario: Scenario, models, parameters: ParameterSet) -> 
 
     setup = DriveSetup(scenario.road_spec(), [scenario.drive_spec()],
                        build_models(names, parameters), parameters)
-    return int(setup.work(scenario.realizations, 1).total_samples)
+    n = scenario.realizations if realizations is None else realizations
+    return int(setup.work(n, 1).total_samples)
 
 
 def _complete(flat: dict) -> dict:
