@@ -157,7 +157,8 @@ def test_resume_after_an_interruption_gives_the_same_table(tmp_path, monkeypatch
     out, where = tmp_path / "o", tmp_path / "p"
     code, stdout, err = run(capsys, *GRID3, "--quiet", "--out", out, "--resume", where)
     assert (code, stdout) == (130, "")
-    assert err.startswith("regensus: interrupted: 4 of ") and f"--resume {where}" in err
+    # The pieces are designs (the baseline is the last), not road realizations.
+    assert err.startswith("regensus: interrupted: 4 of 13 designs saved in ") and f"--resume {where}" in err
     assert not out.exists()
     monkeypatch.setattr(pieces_module.RunPieces, "save", real)
     assert run(capsys, *GRID3, "--quiet", "--out", out, "--resume", where)[0] == 0
@@ -193,6 +194,13 @@ def test_rerun_of_the_table(capsys, tmp_path):
     (("--vary", f"{R}=0,1e-300", *ROAD), "must leave at least one valid design"),
     (("--vary", f"{R}=1:2:3", "--set", f"{R}=3", *ROAD), "must vary a parameter not also given to --set"),
     ((*ROAD,), "--vary = (not given): must be given at least once"),
+    (("--vary", "harvester.transmission=1:2:3", *ROAD),
+     "--vary = 'harvester.transmission': must name a numeric parameter (harvester.transmission "
+     "is a word: give it with --set harvester.transmission=... and vary numbers only)"),
+    (("--vary", f"{R}=1:100:log", *ROAD), "must give the number of points N before :log"),
+    (("--vary", f"{R}=1:2:1e12", *ROAD), "must have at most 100000 points (N = 1000000000000)"),
+    (("--cycle", "NEDC", "--road-class", "C", "--realizations", "1000000000", "--vary",
+      f"{R}=5:20:3"), "realizations = 1000000000: must be at most "),
 ])
 def test_bad_input_is_one_line_before_any_work(capsys, tmp_path, args, message):
     out = tmp_path / "out"

@@ -159,6 +159,45 @@ def test_a_sweep_beyond_the_work_limits_is_refused_before_it_runs():
         sweep(["harvester.gear_ratio=1:50:100"], cycle)
 
 
+def test_a_cycle_with_no_room_for_one_design_names_the_realizations_that_fit():
+    # Not "designs = 3: must be at most 0": it is the realizations that must come down, to
+    # the most that fit one design and the baseline, each its own Monte Carlo run.
+    from regensus.limits import MAX_TOTAL_SAMPLES
+    from regensus.studies.scenario import evaluation_samples
+
+    huge = Scenario("cycle", cycle="NEDC", road_class="C", realizations=10**9)
+    with pytest.raises(InputError) as info:
+        sweep(["harvester.gear_ratio=10:30:3"], huge, models="quarter")
+    message = str(info.value)
+    assert message.startswith("realizations = 1000000000: must be at most ") and "\n" not in message
+    most = int(message.split("at most ")[1].split()[0])
+    one = evaluation_samples(huge, ("quarter",), ParameterSet(), 1)  # linear in realizations
+    assert 2 * most * one <= MAX_TOTAL_SAMPLES < 2 * (most + 1) * one
+
+
+def test_each_design_is_checked_once_and_its_parameters_sent_with_its_task(monkeypatch):
+    import regensus.studies.design as design_module
+
+    calls = []
+    original = design_module.design_parameters
+
+    def counted(parameters, keys, values):
+        calls.append(tuple(values))
+        return original(parameters, keys, values)
+
+    monkeypatch.setattr(design_module, "design_parameters", counted)
+    variations = ["harvester.load_resistance_ohm=0,5,20", "harvester.gear_ratio=10,30"]
+    with _serial():
+        result = sweep(variations, RANDOM, models="quarter")
+    assert sorted(calls) == sorted((r, g) for r in (0.0, 5.0, 20.0) for g in (10.0, 30.0))
+    assert len(result.table) == 4 and len(result.skipped) == 2  # 0 ohm: invalid, listed
+    # The same numbers as each design evaluated on its own.
+    row = result.table.iloc[-1]
+    alone = RANDOM.evaluate(ParameterSet().with_assignments(
+        ["harvester.load_resistance_ohm=20.0", "harvester.gear_ratio=30.0"]), "quarter")
+    assert row["harvested_power_w"] == alone["harvested_power_w"]
+
+
 # -------------------------------------------------------------------------------- pieces
 
 

@@ -149,11 +149,13 @@ def test_every_evaluation_is_counted_and_the_baseline_is_the_first():
 def test_an_interrupted_optimization_replays_its_saved_batches(tmp_path):
     from regensus.studies.pieces import RealizationStore
 
+    stores = []
+
     def run(progress=None):
+        stores.append(RealizationStore(tmp_path / "p", {"request": "test"}))
         with _local(1):
             return optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
-                            max_evaluations=61, progress=progress,
-                            store=RealizationStore(tmp_path / "p", {"request": "test"}))
+                            max_evaluations=61, progress=progress, store=stores[-1])
 
     def stop(done: int, _total: int) -> None:
         if done >= 30:  # Ctrl-C in the second population
@@ -165,6 +167,11 @@ def test_an_interrupted_optimization_replays_its_saved_batches(tmp_path):
         run(stop)
     saved = sorted(p.name for p in (tmp_path / "p").glob("run-*"))
     assert saved[:2] == ["run-1", "run-2"]  # the baseline and the first population kept
+    # Evaluations, batch by batch: no total (the budget is not what was started).
+    where = tmp_path / "p"
+    assert stores[0].interrupted_text().startswith(
+        f"{stores[0].saved} evaluations saved in {where} ({len(stores[0].runs)} batches); "
+        f"continue with --resume {where}")
     seen = []
     resumed = run(lambda done, total: seen.append(done))
     assert resumed.to_dict() == whole.to_dict()
