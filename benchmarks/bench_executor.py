@@ -175,6 +175,9 @@ def fig17(n: int, rounds: int) -> bool:
     spec = dict(monte_carlo=MonteCarloSpec(n, 1), simulated_merit=False)
     times: dict = {"new": [], "old": []}
     numbers = {}
+    # Untimed first: whichever of the two runs first in a process is slower (70 s against
+    # 49 s at N = 40, whichever it is), which would bias the comparison.
+    cycle_study(monte_carlo=MonteCarloSpec(4, 1), simulated_merit=False)
     for _ in range(max(1, rounds)):
         for which in ("new", "old"):
             patch = (mock.patch.object(drive_module, "run_realizations", previous_run_realizations)
