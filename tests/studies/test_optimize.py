@@ -226,3 +226,19 @@ def test_an_optimization_with_no_valid_design_is_refused():
                               "designs (all ")
     assert "evaluated are invalid; the first: vehicle.cog_to_front_axle_m = " in message
     assert "\n" not in message
+
+
+def test_a_budget_that_runs_out_before_the_search_settles_is_said():
+    # A short budget stops the compass search with a coarse step: the result says so. A
+    # budget large enough for the search to settle says nothing, and finds at least as much.
+    with _local(1):
+        short = optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
+                         max_evaluations=60)
+        settled = optimize(VARY, RANDOM, "max:harvested_power_w", [COMFORT], model="quarter",
+                           max_evaluations=2000)
+    assert any("ran out before the search settled" in w and "--max-evaluations" in w
+               for w in short.warnings), short.warnings
+    assert settled.evaluations < 2000  # it stopped because its steps settled
+    assert not any("ran out" in w for w in settled.warnings), settled.warnings
+    assert (settled.best_figures["harvested_power_w"]
+            >= short.best_figures["harvested_power_w"])

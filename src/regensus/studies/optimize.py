@@ -42,8 +42,8 @@ from regensus.studies.scenario import (FIGURE_NAMES, Scenario, check_models, eva
                                        figures_of_model)
 from regensus.studies.variation import check_bounds, design_parameters
 
-__all__ = ["DEFAULT_MAX_EVALUATIONS", "DEFAULT_POPULATION_PER_VARIABLE", "Constraint", "Objective",
-           "OptimizationResult", "optimize"]
+__all__ = ["DEFAULT_MAX_EVALUATIONS", "DEFAULT_POPULATION_PER_VARIABLE", "SETTLED_STEP",
+           "Constraint", "Objective", "OptimizationResult", "optimize"]
 
 #: Model evaluations of an optimization by default (the baseline included): about 25
 #: generations of 40 for 4 variables.
@@ -58,6 +58,10 @@ DEFAULT_POPULATION_PER_VARIABLE = 10
 _INFEASIBLE = 1e12
 _INVALID = 1e16
 _MAX_VIOLATION = 1e3
+#: A compass step below this fraction of its range counts as settled: a budget that runs out
+#: with a larger step is said in the result's warnings.
+SETTLED_STEP = 1e-6
+
 # Share of the budget for differential evolution; the rest refines its best by compass search.
 _DE_SHARE = 0.75
 # The fractions of its step a compass round tries along each axis.
@@ -330,9 +334,11 @@ def optimize(variations, scenario: Scenario, objectives, constraints=(), model: 
     records.evaluate([None])
     baseline = records.figures(0)
     if len(objectives) == 1:
-        best = _differential_evolution(objectives[0], constraints, records, bounds, population,
-                                       seed, baseline)
+        best, unsettled = _differential_evolution(objectives[0], constraints, records, bounds,
+                                                  population, seed, baseline)
         front = None
+        if unsettled is not None:
+            warnings.append(_budget_warning(budget, variations, unsettled))
     else:
         from regensus.studies.optimize_front import nsga2_front
 
@@ -379,9 +385,11 @@ def _population(variables: int, objectives: int) -> int:
 
 
 def _differential_evolution(objective: Objective, constraints: tuple, records: _Records,
-                            bounds: list, population: int, seed: int, baseline: dict) -> int:
-    """The index of the best evaluation: DE on most of the budget, then a compass search
-    from its best on the rest."""
+                            bounds: list, population: int, seed: int,
+                            baseline: dict) -> tuple[int, int | None]:
+    """The index of the best evaluation (DE on most of the budget, then a compass search
+    from its best on the rest) and the axis whose step had not settled when the budget ran
+    out (None when the search settled)."""
     from scipy.optimize import differential_evolution
 
     generations = int(_DE_SHARE * (records.budget - records.count)) // population - 1
@@ -403,13 +411,15 @@ def _differential_evolution(objective: Objective, constraints: tuple, records: _
     return _compass(records, energy, best, bounds)
 
 
-def _compass(records: _Records, energy: Callable[[int], float], best: int, bounds: list) -> int:
+def _compass(records: _Records, energy: Callable[[int], float], best: int,
+             bounds: list) -> tuple[int, int | None]:
     """A compass search from record `best`: each round tries the points 1, 1/2 and 1/4 of a
     step either way along every axis (clipped to the bounds, so an optimum on a bound is
     reached exactly), all in one batch through the executor (few rounds: each costs the
     executor's start); it moves to the best better one, its step twice the one that got
     there, else cuts the step by 8, until the budget is spent or the steps are below 1e-9 of
-    the ranges."""
+    the ranges. Returns the best record and, when the budget ran out first with a step
+    still above :data:`SETTLED_STEP` of its range, that axis (else None)."""
     low, high = (np.array(side, dtype=float) for side in zip(*bounds))
     step = (high - low) / 10
     while (records.budget - records.count >= 2 * len(bounds)
@@ -426,8 +436,8 @@ def _compass(records: _Records, energy: Callable[[int], float], best: int, bound
                         scales.append(scale)
         room = records.budget - records.count
         candidates, scales = candidates[:room], scales[:room]
-        if not candidates:
-            break
+        if not candidates:  # every trial point is this one (clipped): nothing left to try
+            return best, None
         first = records.count
         records.evaluate(candidates)
         k = int(np.argmin([energy(j) for j in range(first, records.count)]))
@@ -436,7 +446,15 @@ def _compass(records: _Records, energy: Callable[[int], float], best: int, bound
             step = np.minimum(step * 2 * scales[k], (high - low) / 10)
         else:
             step = step / 8
-    return best
+    loose = np.flatnonzero(step > SETTLED_STEP * (high - low))
+    return best, (int(loose[np.argmax((step / (high - low))[loose])]) if loose.size else None)
+
+
+def _budget_warning(budget: int, variations, axis: int) -> str:
+    """The warning of a search stopped by its budget before its steps settled."""
+    return (f"the budget of {budget} evaluations ran out before the search settled (its step "
+            f"along {variations[axis].key} was still above {SETTLED_STEP:g} of the range): a "
+            f"larger --max-evaluations may find a better design")
 
 
 def _unused(x) -> float:
