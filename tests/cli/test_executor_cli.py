@@ -91,3 +91,20 @@ def test_ctrl_c_on_a_cluster_keeps_the_pieces_and_a_local_run_finishes_them(
     monkeypatch.setattr(pieces_module.RunPieces, "save", real)
     # the engine is not part of the run's identity: this machine finishes what the cluster began
     assert run_json(capsys, *cycle_args, "--workers", "2", "--resume", where) == serial
+
+
+def test_a_command_with_no_parallel_work_runs_whatever_the_scheduler(capsys, monkeypatch):
+    import regensus.studies.executor as executor
+
+    monkeypatch.setattr(executor, "CONNECT_TIMEOUT_S", 1.0)
+    monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", "tcp://127.0.0.1:9")  # nobody there
+    args = ["road", "--model", "quarter", "--road-class", "C", "--speed", "20", "--quiet"]
+    here = run_json(capsys, *args)  # expected values: nothing to send, so no connection
+    monkeypatch.delenv("DASK_SCHEDULER_ADDRESS")
+    assert here == run_json(capsys, *args)
+    # with parallel work the scheduler is needed, and refused in one line
+    code, out, err = run(capsys, *args, "--realizations", "2", "--duration", "5",
+                         "--scheduler", "tcp://127.0.0.1:9")
+    assert (code, out) == (2, "")
+    assert err == ("regensus: error: --scheduler = 'tcp://127.0.0.1:9': must be the address "
+                   "of a running Dask scheduler (no answer within 1 s)\n")

@@ -226,3 +226,75 @@ def test_the_active_executor_is_the_innermost_block():
         assert active_executor() is outer
     assert active_executor() not in (outer, inner)
     assert executor_module.CONNECT_TIMEOUT_S < 10  # an unreachable scheduler fails within 10 s
+
+
+def _pid(_):
+    import os
+
+    return os.getpid()
+
+
+def _children() -> set:
+    return set(multiprocessing.active_children())
+
+
+def _pids(before: set) -> set:
+    """The process ids of the children started since `before`."""
+    return {p.pid for p in _children() - before}
+
+
+def test_inside_a_block_the_workers_are_forked_once_for_consecutive_maps_of_a_function():
+    # An optimizer's generations: a pool forked per map cost more than the quick designs.
+    before = _children()
+    executor = LocalExecutor(2)
+    with use_executor(executor):
+        assert set(executor.map(_pid, range(8))) <= _pids(before)
+        first = _pids(before)
+        assert len(first) == 2  # kept for the next map
+        assert set(executor.map(_pid, range(8), largest_batch=1)) <= first  # the same ones
+        assert executor.map(_square_with_marker, range(5)) == [0, 1, 4, 9, 16]
+        assert not set(executor.map(_pid, range(8))) & first  # another function came between
+        assert len(_pids(before)) == 2  # one kept pool at a time
+    assert _children() <= before  # stopped at the end of the block
+    assert not set(executor.map(_pid, range(8))) & first and _children() <= before  # outside:
+    # forked and stopped with every map, as with an executor never made active
+
+
+def test_kept_workers_are_stopped_by_an_error_a_ctrl_c_and_another_pool(tmp_path):
+    before = _children()
+    executor = LocalExecutor(2)
+    with use_executor(executor):
+        executor.map(_fails_at_five, range(4))
+        with pytest.raises(ValueError, match="item 5 is bad"):
+            executor.map(_fails_at_five, range(40), largest_batch=1)
+        assert _children() <= before  # none left running, inside the block too
+        assert executor.map(_fails_at_five, range(4)) == [0, 1, 2, 3]  # forked again
+
+        def interrupt(index, result):
+            raise KeyboardInterrupt
+
+        marks = _Marks(tmp_path)
+        executor.map(marks, [100, 101])
+        with pytest.raises(KeyboardInterrupt):
+            executor.map(marks, range(30), on_result=interrupt, largest_batch=1)
+        assert _children() <= before
+        time.sleep(0.5)
+        assert len(list(tmp_path.iterdir())) < 12  # the rest were cancelled
+        executor.map(_pid, range(4))
+        # A pool of another executor (a study's own workers) closes the kept one first.
+        assert set(LocalExecutor(2).map(_pid, range(4))).isdisjoint(_children())
+        assert _children() <= before
+    assert _children() <= before
+
+
+def test_a_scheduler_is_connected_on_first_use_not_when_the_executor_is_made(monkeypatch):
+    monkeypatch.setattr(executor_module, "CONNECT_TIMEOUT_S", 1.0)
+    started = time.monotonic()
+    executor = executor_for(scheduler="tcp://127.0.0.1:9")  # a command with no parallel work
+    assert isinstance(executor, DaskExecutor) and time.monotonic() - started < 0.5
+    for use in (lambda: executor.workers, lambda: executor.map(_square_with_marker, [1, 2])):
+        with pytest.raises(InputError, match=r"^--scheduler = 'tcp://127.0.0.1:9': must be the "
+                                             r"address of a running Dask scheduler \(no answer "
+                                             r"within 1 s\)$"):
+            use()
+    executor.close()

@@ -148,7 +148,8 @@ class Executor:
                 yield index, function(item)
 
     def close(self) -> None:
-        """Release what the engine holds (a Dask client); it reconnects if used again."""
+        """Release what the engine holds (a Dask client, kept local workers); a later map
+        connects or forks again."""
 
     def __enter__(self) -> "Executor":
         return self
@@ -203,6 +204,48 @@ def _stop_processes(processes) -> None:
             process.join()
 
 
+class _ForkPool:
+    """Worker processes forked for one function, kept for its consecutive maps."""
+
+    def __init__(self, function: Callable, workers: int, owner: "LocalExecutor") -> None:
+        self.function, self.workers, self.owner = function, workers, owner
+        self.before = set(multiprocessing.active_children())
+        self.pool = ProcessPoolExecutor(max_workers=workers,
+                                        mp_context=multiprocessing.get_context("fork"),
+                                        initializer=_start_worker, initargs=(os.getpid(),))
+
+    def serves(self, function: Callable, workers: int, owner: "LocalExecutor") -> bool:
+        """Whether a map of `function` on `workers` by `owner` can run on these processes."""
+        return self.function is function and self.workers >= workers and self.owner is owner
+
+    def close(self) -> None:
+        """Let the idle workers end (quick: no task is running), and wait for them."""
+        self.pool.shutdown(wait=True)
+
+    def stop(self) -> None:
+        """End the workers now, tasks under way or not, and wait for them."""
+        def started() -> list:
+            return [p for p in multiprocessing.active_children() if p not in self.before]
+
+        _stop_processes(started())  # not waiting for the tasks under way to end
+        # The pool's manager thread may replace a stopped worker meanwhile: shut down and
+        # waited for (quick, its workers are gone), it ends them all and starts no other.
+        self.pool.shutdown(wait=True, cancel_futures=True)
+        _stop_processes(started())
+
+
+#: The fork pool kept after a map inside a :func:`use_executor` block (at most one in the
+#: process: it is closed before any other pool is forked, so no fork happens while another
+#: pool's threads run, and one idle study's memory at most stays in workers).
+_KEPT: list[_ForkPool] = []
+
+
+def _release_kept(owner: "LocalExecutor | None" = None) -> None:
+    """Close the kept pool (only `owner`'s when given)."""
+    if _KEPT and (owner is None or _KEPT[0].owner is owner):
+        _KEPT.pop().close()
+
+
 class LocalExecutor(Executor):
     """Forked worker processes on this machine; one worker runs in this process.
 
@@ -217,6 +260,17 @@ class LocalExecutor(Executor):
     ----------
     requested : int or None
         `workers` as given (None: the default).
+
+    Notes
+    -----
+    The workers are forked with the map's function, which they inherit (nothing pickled but
+    items and results). Outside a :func:`use_executor` block of this executor they are
+    stopped when the map ends. Inside one, they are kept for the next map of the same
+    function object (an optimizer's generations: forking a pool costs 0.1 to 0.2 s, more than
+    a generation of quick designs), and closed when a map of another function starts, when
+    the block ends, on :meth:`close`, and on any exception or Ctrl-C. The function must
+    therefore not be changed between two maps of it: the kept workers hold it as it was at
+    the first.
     """
 
     def __init__(self, workers: int | None = None) -> None:
@@ -237,33 +291,34 @@ class LocalExecutor(Executor):
             return
         _FUNCTION = function
         try:
-            yield from self._forked(items, workers, largest_batch)
+            yield from self._forked(function, items, workers, largest_batch)
         finally:
             _FUNCTION = None
 
-    @staticmethod
-    def _forked(items: list, workers: int, largest_batch):
+    def _forked(self, function, items: list, workers: int, largest_batch):
         batches = [[(i, items[i]) for i in b] for b in _batches(len(items), workers,
                                                                  largest_batch)]
-        before = set(multiprocessing.active_children())
-        pool = ProcessPoolExecutor(max_workers=workers,
-                                   mp_context=multiprocessing.get_context("fork"),
-                                   initializer=_start_worker, initargs=(os.getpid(),))
+        keep = any(executor is self for executor in _ACTIVE)
+        if _KEPT and _KEPT[0].serves(function, workers, self):
+            pool = _KEPT.pop()
+        else:
+            _release_kept()  # before forking: one pool at a time
+            pool = _ForkPool(function, self.workers if keep else workers, self)
         try:
-            futures = [pool.submit(_run_local_batch, b) for b in batches]
+            futures = [pool.pool.submit(_run_local_batch, b) for b in batches]
             for future in as_completed(futures):
                 yield from future.result()
         except BaseException:  # GeneratorExit too: the caller stopped (an error in on_result)
-            def started() -> list:
-                return [p for p in multiprocessing.active_children() if p not in before]
-
-            _stop_processes(started())  # not waiting for the tasks under way to end
-            # The pool's manager thread may replace a stopped worker meanwhile: shut down and
-            # waited for (quick, its workers are gone), it ends them all and starts no other.
-            pool.shutdown(wait=True, cancel_futures=True)
-            _stop_processes(started())
+            pool.stop()
             raise
-        pool.shutdown(wait=True)
+        if keep:
+            _KEPT.append(pool)
+        else:
+            pool.close()
+
+    def close(self) -> None:
+        """Stop the workers kept for the next map, if any."""
+        _release_kept(self)
 
 
 # --------------------------------------------------------------------------------------------
@@ -313,11 +368,13 @@ class DaskExecutor(Executor):
     option : str, optional
         The name the address came by, for messages; default ``"--scheduler"``.
 
-    Raises
-    ------
-    regensus.errors.InputError
-        No scheduler answers at `address` within :data:`CONNECT_TIMEOUT_S`, it has no
-        workers, or its workers cannot run this version of regensus.
+    Notes
+    -----
+    It connects on first use (its :attr:`workers` or a map), not when made, so a command
+    with no parallel work runs whatever the scheduler's state. Then it raises
+    :class:`regensus.errors.InputError` when no scheduler answers at `address` within
+    :data:`CONNECT_TIMEOUT_S`, it has no workers, or its workers cannot run this version of
+    regensus.
     """
 
     def __init__(self, address: str, option: str = "--scheduler") -> None:
@@ -325,7 +382,13 @@ class DaskExecutor(Executor):
         self.option = option
         self.description = f"the Dask cluster at {self.address}"
         self._client = None
+        self._workers = None
+
+    @property
+    def workers(self) -> int:
+        """The threads of the cluster's workers (connecting first if it is not)."""
         self._connect()
+        return self._workers
 
     def _connect(self):
         """The client, connected now if it is not (checking the cluster once)."""
@@ -343,7 +406,7 @@ class DaskExecutor(Executor):
         except (OSError, TimeoutError, ValueError, TypeError) as exc:
             raise self._refused(f"no answer within {CONNECT_TIMEOUT_S:g} s") from exc
         try:
-            self.workers = self._check_workers(client)
+            self._workers = self._check_workers(client)
         except BaseException:
             client.close()
             raise
@@ -377,7 +440,7 @@ class DaskExecutor(Executor):
         from distributed import as_completed as completed
 
         client = self._connect()
-        batches = _batches(len(items), self.workers, largest_batch)
+        batches = _batches(len(items), self._workers, largest_batch)
         futures, batch_of, token = [], {}, uuid.uuid4().hex
         try:
             # The function once to every worker, then only the items per task.
@@ -436,13 +499,14 @@ def executor_for(workers: int | None = None, scheduler: str | None = None) -> Ex
     Returns
     -------
     Executor
-        A :class:`DaskExecutor` (connected) or a :class:`LocalExecutor`.
+        A :class:`DaskExecutor` (it connects on first use, refusing a scheduler that does
+        not answer within :data:`CONNECT_TIMEOUT_S`) or a :class:`LocalExecutor`.
 
     Raises
     ------
     regensus.errors.InputError
-        Both `workers` and `scheduler` given (the cluster's workers do the work), an empty
-        address, or a scheduler that does not answer within :data:`CONNECT_TIMEOUT_S`.
+        Both `workers` and `scheduler` given (the cluster's workers do the work), or an
+        address that is not ``[PROTOCOL://]HOST:PORT``.
     """
     if scheduler is not None:
         if workers is not None:
@@ -476,7 +540,8 @@ def use_executor(executor: Executor) -> Iterator[Executor]:
     Parameters
     ----------
     executor : Executor
-        The engine of the block (it is not closed at the end: close it, or use it as a
+        The engine of the block. At the end a local executor's workers kept between maps
+        are stopped; a Dask client is not closed (close it, or use the executor as a
         context manager).
 
     Yields
@@ -489,6 +554,8 @@ def use_executor(executor: Executor) -> Iterator[Executor]:
         yield executor
     finally:
         _ACTIVE.pop()
+        if isinstance(executor, LocalExecutor) and not any(e is executor for e in _ACTIVE):
+            executor.close()  # its workers kept between maps
 
 
 def active_executor() -> Executor:
