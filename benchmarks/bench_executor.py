@@ -4,6 +4,7 @@ Run as a plain script::
 
     python benchmarks/bench_executor.py                      # everything, Fig. 17 at N = 100
     python benchmarks/bench_executor.py --fig17-realizations 0   # without Fig. 17 (~1 min)
+    python benchmarks/bench_executor.py --optimize-only --optimize-rounds 3
 
 In one process it times
 
@@ -14,6 +15,10 @@ In one process it times
   a few batches per worker);
 * a cycle Monte Carlo (NEDC, three models, a few realizations) serially, on the fork pool
   and on the LocalCluster, checking the numbers are identical;
+* an optimization (``regensus.optimize``: 4 harvester and damper parameters, a class C road
+  at 20 m/s, about 34 maps of up to 40 designs of a few ms each) on 1 worker, on 2 workers
+  forked once for all its maps (the executor's kept pool), and on 2 workers forked for every
+  map (as before the pool was kept), checking the numbers are identical;
 * Fig. 17 (3 classes x 3 cycles x 3 models, N realizations, as ``regensus figure 17``
   runs it) through the executor (the fork pool, the default) and through the fork pool as
   it was before the executor existed (:func:`previous_run_realizations`, kept here as the
@@ -120,8 +125,15 @@ def main(argv=None) -> int:
     parser.add_argument("--fig17-rounds", type=int, default=1,
                         help="Fig. 17 timed this many times each way, alternating; the best kept")
     parser.add_argument("--fig17-only", action="store_true", help="only Fig. 17")
+    parser.add_argument("--optimize-rounds", type=int, default=1,
+                        help="the optimization timed this many times each way; the best kept")
+    parser.add_argument("--optimize-only", action="store_true", help="only the optimization")
     args = parser.parse_args(argv)
-    same = args.fig17_only or engines(args)
+    if args.optimize_only:
+        same = optimization(args.optimize_rounds)
+        print(f"(load average at the end {os.getloadavg()[0]:.1f})")
+        return 0 if same else 1
+    same = args.fig17_only or (engines(args) and optimization(args.optimize_rounds))
     if args.fig17_realizations:
         same = fig17(args.fig17_realizations, args.fig17_rounds) and same
     print(f"(load average at the end {os.getloadavg()[0]:.1f})")
@@ -167,6 +179,49 @@ def engines(args) -> bool:
     cluster.close()
     print(f"  LocalCluster closed in {time.perf_counter() - t0:.2f} s")
 
+    return same
+
+
+def optimization(rounds: int) -> bool:
+    """An optimization's many small maps on 1 worker, on 2 kept and on 2 forked per map."""
+    import regensus
+    import regensus.studies.executor as executor_module
+    from regensus.studies.design import Scenario
+
+    vary = ["harvester.gear_ratio=5:60:log", "harvester.generator_constant_v_s_per_rad=0.005:0.2:log",
+            "harvester.load_resistance_ohm=1:100:log", "vehicle.shock_damping_n_s_per_m=0:1500"]
+    scenario = Scenario("random", speed_m_per_s=20.0, road_class="C")
+    forks = [0]
+    real_pool = executor_module._ForkPool
+
+    class Counted(real_pool):
+        def __init__(self, *args, **kwargs):
+            forks[0] += 1
+            super().__init__(*args, **kwargs)
+
+    ways = {"1 worker": (1, False), "2 workers, kept": (2, False),
+            "2 workers, forked per map": (2, True)}
+    times: dict = {way: [] for way in ways}
+    results, forked = {}, {}
+    regensus.optimize(vary[:1], scenario, "max:harvested_power_w", max_evaluations=30)  # warm
+    for _ in range(max(1, rounds)):
+        for way, (workers, per_map) in ways.items():
+            forks[0] = 0
+            serves = (mock.patch.object(real_pool, "serves", lambda *a: False) if per_map
+                      else contextlib.nullcontext())
+            with mock.patch.object(executor_module, "_ForkPool", Counted), serves, \
+                    use_executor(LocalExecutor(workers)):
+                t0 = time.perf_counter()
+                result = regensus.optimize(vary, scenario, "max:harvested_power_w",
+                                           ["weighted_acceleration_rms_m_per_s2<=baseline"])
+                times[way].append(time.perf_counter() - t0)
+            results[way], forked[way] = result.to_dict(), forks[0]
+    same = all(r == results["1 worker"] for r in results.values())
+    print(f"Optimization: full model, class C at 20 m/s, 4 parameters, "
+          f"{results['1 worker']['evaluations']} evaluations, best of {max(1, rounds)} "
+          f"(numbers identical: {same}; load average {os.getloadavg()[0]:.1f})")
+    for way, values in times.items():
+        print(f"  {way:28s} {min(values):7.2f} s  {_all(values)}  pools forked: {forked[way]}")
     return same
 
 
