@@ -51,7 +51,8 @@ def test_constrained_optimum_beats_the_sweep_and_keeps_its_constraints(capsys, t
 def test_baseline_is_the_single_run_and_the_run_is_reproducible(capsys, tmp_path):
     args = (*OPT, "--objective", f"min:{A_W}", "--max-evaluations", "30", "--seed", "7")
     code, out, err = run(capsys, *args, "--out", tmp_path)
-    assert (code, err) == (0, "")
+    # 30 evaluations stop the search before it settles: that warning, and no other line.
+    assert code == 0 and [_budget(line) for line in err.splitlines()] == [True]
     assert out.splitlines()[-1] == f"wrote optimize.json to {tmp_path}"
     data = json.loads((tmp_path / "optimize.json").read_text())
     assert data.pop("provenance")["command"] == "optimize"
@@ -162,12 +163,14 @@ def test_a_sweeps_n_is_accepted_with_a_warning_and_changes_nothing(capsys):
     plain = run_json(capsys, *base, "--vary", f"{R}=1:100:log")
     code, stdout, err = run(capsys, *base[:-1], "--vary", f"{R}=1:100:7:log")
     assert code == 0
-    assert err.splitlines() == [f"regensus: warning: --vary {R}=1:100:7:log: N = 7 is not used "
-                                f"by the optimizer (it searches between 1.0 and 100.0 at "
-                                f"points of its own)"]
+    lines = [line for line in err.splitlines() if not _budget(line)]
+    assert lines == [f"regensus: warning: --vary {R}=1:100:7:log: N = 7 is not used "
+                     f"by the optimizer (it searches between 1.0 and 100.0 at "
+                     f"points of its own)"]
     gridded = run_json(capsys, *base, "--vary", f"{R}=1:100:7:log")
-    assert gridded["warnings"] == [err.splitlines()[0].removeprefix("regensus: warning: ")]
-    assert plain["warnings"] == []
+    assert ([w for w in gridded["warnings"] if not _budget(w)]
+            == [lines[0].removeprefix("regensus: warning: ")])
+    assert [w for w in plain["warnings"] if not _budget(w)] == []
     assert gridded["best"] == plain["best"] and gridded["varied"] == plain["varied"]
 
 
@@ -180,3 +183,9 @@ def test_help_says_what_the_seed_seeds_and_what_resume_saves(capsys):
     assert "Save each finished evaluation" in text["optimize"]
     assert "road realizations" not in text["optimize"].split("--resume")[1]
     assert "Save finished road realizations in DIR" in text["cycle"]  # unchanged there
+
+
+def _budget(line: str) -> bool:
+    """Whether a warning line is the one of a budget that ran out (25 or 30 evaluations
+    stop these searches early, which they say)."""
+    return "ran out before the search settled" in line

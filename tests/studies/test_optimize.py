@@ -199,7 +199,10 @@ def test_bounds_are_low_high_and_a_sweeps_n_is_only_warned_about():
                 for vary in (["harvester.load_resistance_ohm=1:100:log"],
                              ["harvester.load_resistance_ohm=1:100:7:log"])]
     assert runs[0].best_parameters == runs[1].best_parameters
-    assert runs[1].warnings and not runs[0].warnings
+    # Both searches stop on their 25-evaluation budget (said alike); only the grid is extra.
+    extra = [w for w in runs[1].warnings if w not in runs[0].warnings]
+    assert len(extra) == 1 and "is not used by the optimizer" in extra[0]
+    assert all("ran out before the search settled" in w for w in runs[0].warnings)
 
 
 def test_a_figure_the_model_lacks_is_refused_before_any_evaluation(monkeypatch):
