@@ -15,7 +15,7 @@ import numpy as np
 from regensus import checks
 from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
-from regensus.errors import InputError, OutputError, RegensusError
+from regensus.errors import InputError, OutputError, ParameterError, RegensusError
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output import provenance
 from regensus.output.files import (check_output_dir, check_result, prepare_output_dir,
@@ -180,6 +180,16 @@ def road_options(func):
     return func
 
 
+def _check_transmission(params, command: str | None) -> None:
+    """Refuse a clutch transmission in a command that would compute the linear model."""
+    word = params.harvester.transmission
+    if word != "linear" and command != "params":
+        raise checks.invalid("harvester.transmission", word,
+                             f"must be linear in 'regensus {command}': the commands compute the "
+                             "paper's linear RSA only so far (the clutch RSAs are simulated by "
+                             "the Python API, regensus.simulate_hybrid)", ParameterError)
+
+
 class Context:
     """What the common options resolve to, for one command.
 
@@ -210,7 +220,9 @@ class Context:
         from regensus.parameters import load_parameters
 
         if self._params is None:
-            self._params = load_parameters(self.vehicle_file, self.harvester_file, self.assignments)
+            params = load_parameters(self.vehicle_file, self.harvester_file, self.assignments)
+            _check_transmission(params, getattr(self, "command_name", None))
+            self._params = params
         return self._params
 
     def output_dir(self) -> Path | None:

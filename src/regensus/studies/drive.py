@@ -44,7 +44,7 @@ from regensus import checks
 from regensus.excitation.cycles import DrivingCycle
 from regensus.excitation.profiles import RoadProfile, generate_road
 from regensus.excitation.wheel_inputs import DriveSampler, check_step_resolves
-from regensus.errors import InputError
+from regensus.errors import InputError, ParameterError
 from regensus.limits import MAX_SAMPLES, check_sample_count
 from regensus.model.assembly import SuspensionModel, build_model
 from regensus.parameters import ParameterSet
@@ -59,7 +59,7 @@ from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 from regensus.studies.workload import (WorkEstimate, check_drive_work, drive_work,
                                        drives_too_long, road_fft_points, three_digits)
 
-__all__ = [
+__all__ = ["check_linear_transmission", 
     "DEFAULT_CYCLE_STEP_S",
     "DEFAULT_STEP_S",
     "ROAD_MARGIN_M",
@@ -88,6 +88,35 @@ ROAD_MARGIN_M = 1.0
 _DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
 
 
+def check_linear_transmission(parameters: ParameterSet) -> ParameterSet:
+    """Refuse a clutch transmission in a study of the linear model.
+
+    The studies compute the paper's linear RSA (its inerter always engaged); a one-way clutch
+    or motion rectifier is simulated by :func:`regensus.solvers.hybrid.simulate_hybrid` only.
+
+    Parameters
+    ----------
+    parameters : ParameterSet
+        Vehicle and harvester.
+
+    Returns
+    -------
+    ParameterSet
+        `parameters`, when ``harvester.transmission`` is ``linear``.
+
+    Raises
+    ------
+    ParameterError
+        ``harvester.transmission = 'one-way-clutch': must be linear ...``.
+    """
+    word = parameters.harvester.transmission
+    if word != "linear":
+        raise checks.invalid("harvester.transmission", word, "must be linear in the studies: "
+                             "they compute the paper's linear RSA only so far (the clutch RSAs "
+                             "are simulated by regensus.simulate_hybrid)", ParameterError)
+    return parameters
+
+
 def build_models(names: str | Sequence[str], parameters: ParameterSet) -> list[SuspensionModel]:
     """The named models with `parameters`.
 
@@ -105,6 +134,7 @@ def build_models(names: str | Sequence[str], parameters: ParameterSet) -> list[S
     """
     if isinstance(names, str):
         names = (names,)
+    check_linear_transmission(parameters)
     models = [build_model(name, parameters) for name in names]
     if not models:
         raise checks.invalid("models", tuple(names), "must name at least one model")

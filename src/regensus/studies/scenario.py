@@ -253,7 +253,10 @@ class Scenario:
         dict
             Model name to its figures (as :meth:`evaluate`).
         """
+        from regensus.studies.drive import check_linear_transmission
+
         names = check_models(models)
+        check_linear_transmission(parameters)
         if self.kind == "cycle":
             return self._cycle_figures(parameters, names)
         figures = {}

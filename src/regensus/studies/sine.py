@@ -44,6 +44,7 @@ from regensus.solvers.merit import DEFAULT_MAX_STROKE_M, harmonic_merit, sine_ro
 from regensus.solvers.timedomain import TimeDomainSimulator
 from regensus.solvers.weighting import MAX_SAMPLES_PER_HIGH_PASS_PERIOD, weighting
 from regensus.excitation.wheel_inputs import harmonic_wheel_inputs, wheel_inputs
+from regensus.studies.drive import check_linear_transmission
 from regensus.studies.run_length import check_transient_tolerance, transient_time_s
 from regensus.studies.merits import simulated_merit_request
 from regensus.studies.workload import (WorkEstimate, check_sine_work, sine_work,
@@ -193,7 +194,7 @@ def sine_speed_study(models: str | Sequence[str] = MODEL_NAMES,
     checks.integer("samples_per_period", samples_per_period, minimum=8)
     checks.integer("averaging_periods", averaging_periods, minimum=1)
     names = (models,) if isinstance(models, str) else tuple(models)
-    params = parameters if parameters is not None else ParameterSet()
+    params = check_linear_transmission(parameters if parameters is not None else ParameterSet())
     road = SineRoad(amplitude_m, wavelength_m)
     built = {name: build_model(name, params) for name in names}
     seat = None if seat_m is None or not built else check_body_point(next(iter(built.values())),
