@@ -24,6 +24,7 @@ from regensus.model.modal import modal_analysis
 
 __all__ = [
     "WheelInputs",
+    "drive_sample_count",
     "check_road_covers",
     "check_time_grid",
     "wheel_inputs",
@@ -447,6 +448,32 @@ class DriveSampler:
             cache[key] = (y[:, i], rate[:, i])
         return WheelInputs(self.time_s, self.step_s, y, rate, self.front_axle_position_m,
                            self.speed_m_per_s, model.corner_names, identical_wheel_groups(model, road.n_tracks))
+
+
+def drive_sample_count(duration_s, step_s: float) -> int:
+    """Samples of a drive of `duration_s` at `step_s`: those at ``k * step_s`` up to it.
+
+    Parameters
+    ----------
+    duration_s : float
+        Drive length [s], finite and longer than one step.
+    step_s : float
+        Sample step [s].
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        ``duration_s = ...: must be a finite number > one step (... s)``.
+    """
+    duration = checks.real("duration_s", duration_s)
+    if not (math.isfinite(duration) and duration > step_s):
+        raise checks.invalid("duration_s", duration,
+                             f"must be a finite number > one step ({step_s:g} s)")
+    return int(np.floor(duration / step_s + 1e-9)) + 1
 
 
 def drive_sampler_function(model: SuspensionModel, road, speed, step_s: float, n_samples: int,

@@ -31,7 +31,8 @@ import numpy as np
 from threadpoolctl import ThreadpoolController
 
 from regensus import checks
-from regensus.excitation.wheel_inputs import WheelInputs, drive_sampler_function
+from regensus.excitation.wheel_inputs import (WheelInputs, drive_sample_count,
+                                             drive_sampler_function)
 from regensus.model.assembly import SuspensionModel
 from regensus.model.clutch import CORNER_STATE_NAMES, REVERSE, ClutchModel
 from regensus.solvers.hybrid_steps import ModeStep, first_due, part_step_moment
@@ -323,11 +324,7 @@ class HybridSimulator:
         -------
         HybridResult
         """
-        duration = checks.real("duration_s", duration_s)
-        if not (math.isfinite(duration) and duration > self.step_s):
-            raise checks.invalid("duration_s", duration,
-                                 f"must be a finite number > one step ({self.step_s:g} s)")
-        n_samples = int(np.floor(duration / self.step_s + 1e-9)) + 1
+        n_samples = drive_sample_count(duration_s, self.step_s)
         source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
         return self.run(source(0, n_samples), x0=x0, averaging_start_s=averaging_start_s,
                         keep_series=keep_series)

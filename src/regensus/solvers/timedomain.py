@@ -28,7 +28,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from regensus import checks
-from regensus.excitation.wheel_inputs import WheelInputs, drive_sampler_function, identical_wheel_groups
+from regensus.excitation.wheel_inputs import (WheelInputs, drive_sample_count, drive_sampler_function,
+                                             identical_wheel_groups)
 from regensus.model.assembly import SuspensionModel
 from regensus.model.energy import energy_forms
 from regensus.solvers.lti import (DEFAULT_CHUNK_SIZE, IntervalIntegrals, LTIResult, LTISimulator,
@@ -314,11 +315,7 @@ class TimeDomainSimulator:
         -------
         TimeDomainResult
         """
-        duration = checks.real("duration_s", duration_s)
-        if not (math.isfinite(duration) and duration > self.step_s):
-            raise checks.invalid("duration_s", duration,
-                                 f"must be a finite number > one step ({self.step_s:g} s)")
-        n_samples = int(np.floor(duration / self.step_s + 1e-9)) + 1
+        n_samples = drive_sample_count(duration_s, self.step_s)
         source = drive_sampler_function(self.model, road, speed, self.step_s, n_samples, start_m)
         groups = identical_wheel_groups(self.model, getattr(road, "n_tracks", 1)) if self._reduce else None
         return self._simulate(source, n_samples, 0.0, groups, x0, averaging_start_s, keep_series,
