@@ -19,7 +19,6 @@ with stored energy 1/2 q'^T M q' + 1/2 k_s |S q|^2 + 1/2 k_t |E q - y|^2 + 1/2 L
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
