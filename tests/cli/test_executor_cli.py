@@ -108,3 +108,34 @@ def test_a_command_with_no_parallel_work_runs_whatever_the_scheduler(capsys, mon
     assert (code, out) == (2, "")
     assert err == ("regensus: error: --scheduler = 'tcp://127.0.0.1:9': must be the address "
                    "of a running Dask scheduler (no answer within 1 s)\n")
+
+
+def test_a_server_that_is_no_scheduler_is_one_line_naming_it(capsys, cycle_args):
+    # A port that answers with other bytes: a Dask client read a frame length from them and
+    # tried to allocate exabytes ("out of memory", exit 1), then its failed shutdown printed
+    # a traceback. The address is asked who it is first.
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+
+    def answer() -> None:
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:  # closed at the end of the test
+                return
+            conn.sendall(b"HTTP/1.1 400 Bad Request\r\n\r\n" + b"\xff" * 64)
+            conn.close()
+
+    threading.Thread(target=answer, daemon=True).start()
+    address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    try:
+        code, out, err = run(capsys, *cycle_args, "--scheduler", address)
+    finally:
+        server.close()
+    assert (code, out) == (2, "")
+    assert err == (f"regensus: error: --scheduler = '{address}': must be the address of a "
+                   "running Dask scheduler (it did not answer as one)\n")

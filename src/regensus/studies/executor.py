@@ -401,6 +401,7 @@ class DaskExecutor(Executor):
         # Its retries, timeouts and cancellations log to stderr (for the rest of the process:
         # a cancelled run logs too); the one error line says it all.
         logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        self._probe()
         try:
             client = Client(self.address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
         except (OSError, TimeoutError, ValueError, TypeError) as exc:
@@ -430,6 +431,33 @@ class DaskExecutor(Executor):
             raise self._refused(f"its workers must run regensus {__version__} (they run "
                                 f"{', '.join(sorted(versions))})")
         return max(1, sum(client.nthreads().values()))
+
+    def _probe(self) -> None:
+        """Ask the address who it is before a Client is made: a server that answers, but not
+        as a Dask scheduler (a frame length read from other bytes made a Client allocate
+        exabytes, and its failed shutdown held the process 10 s with a traceback), is refused
+        here with nothing left to close."""
+        import asyncio
+
+        from distributed.comm import connect
+
+        async def identity():
+            comm = await connect(self.address, timeout=CONNECT_TIMEOUT_S)
+            try:
+                await asyncio.wait_for(comm.write({"op": "identity", "reply": True}),
+                                       CONNECT_TIMEOUT_S)
+                return await asyncio.wait_for(comm.read(), CONNECT_TIMEOUT_S)
+            finally:
+                comm.abort()
+
+        try:
+            reply = asyncio.run(identity())
+        except (OSError, TimeoutError, asyncio.TimeoutError) as exc:
+            raise self._refused(f"no answer within {CONNECT_TIMEOUT_S:g} s") from exc
+        except Exception as exc:  # bytes that are no scheduler's reply (MemoryError, ...)
+            raise self._refused("it did not answer as one") from exc
+        if not (isinstance(reply, dict) and reply.get("type") == "Scheduler"):
+            raise self._refused("it did not answer as one")
 
     def _refused(self, why: str) -> InputError:
         return checks.invalid(self.option, self.address,
