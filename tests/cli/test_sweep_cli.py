@@ -98,8 +98,20 @@ def test_files_agree_with_each_other_and_the_json(capsys, tmp_path):
                      ].to_dict("records")
         assert point["figures"] == {n: row[n] for n in FLAT_NAMES if not np.isnan(row[n])}
     best = data["best"]["harvested_power_w"]
-    assert best["value"] == power.max() and best["model"] == "quarter"
-    assert data["best"]["weighted_acceleration_rms_m_per_s2"]["value"] == accel.min()
+    assert list(best) == ["quarter"] and best["quarter"]["value"] == power.max()
+    assert data["best"]["weighted_acceleration_rms_m_per_s2"]["quarter"]["value"] == accel.min()
+
+
+def test_the_best_design_is_per_model(capsys):
+    # A quarter model's power is one corner's and a full model's four: each model's best
+    # is its own, never one model's rows ranked against another's.
+    data = run_json(capsys, "sweep", "--model", "all", "--vary", f"{R}=2:50:4:log", *ROAD)
+    for name in ("harvested_power_w", "tyre_load_ratio_max"):
+        assert list(data["best"][name]) == ["quarter", "half", "full"]
+        for model, best in data["best"][name].items():
+            code, out, err = run(capsys, "sweep", "--model", model, "--vary",
+                                 f"{R}=2:50:4:log", *ROAD, "--json")
+            assert code == 0 and json.loads(out)["best"][name] == {model: best}
 
 
 def test_a_skipped_design_is_listed_not_dropped(capsys):

@@ -15,7 +15,7 @@ import numpy as np
 from regensus import checks
 from regensus.cli.progress import ProgressBar
 from regensus.cli.usage import NOT_GIVEN, message
-from regensus.errors import InputError, OutputError, ParameterError, RegensusError
+from regensus.errors import InputError, OutputError, RegensusError
 from regensus.model.assembly import MODEL_NAMES
 from regensus.output import provenance
 from regensus.output.files import (check_output_dir, check_result, prepare_output_dir,
@@ -182,12 +182,10 @@ def road_options(func):
 
 def _check_transmission(params, command: str | None) -> None:
     """Refuse a clutch transmission in a command that would compute the linear model."""
-    word = params.harvester.transmission
-    if word != "linear" and command != "params":
-        raise checks.invalid("harvester.transmission", word,
-                             f"must be linear in 'regensus {command}': the commands compute the "
-                             "paper's linear RSA only so far (the clutch RSAs are simulated by "
-                             "the Python API, regensus.simulate_hybrid)", ParameterError)
+    if command != "params":
+        from regensus.studies.drive import check_linear_transmission
+
+        check_linear_transmission(params, f"'regensus {command}'")
 
 
 class Context:

@@ -260,7 +260,7 @@ def sweep(ctx, model_name, variations, quiet, **scenario):
     bar.close()
     base = _baseline_values(ctx.parameters, varied)
     data, lines = sweep_report(result, base)
-    data["warnings"] = ctx.warn(getattr(result, "warnings", ()))
+    data["warnings"] = ctx.warn(())  # a sweep has no warnings of its own (yet)
     ctx.finish(data, lines, lambda out: _write_sweep_files(out, result, base, data))
 
 
@@ -286,9 +286,13 @@ def sweep_report(result, base: dict) -> tuple[dict, list]:
         for _, row in result.pareto(model).iterrows():
             pareto.append({"model": model, "parameters": {k: float(row[k]) for k in keys},
                            "figures": _figures_json(row[list(_figure_names())].to_dict())})
-    best = {name: {"model": b["model"], "parameters": dict(b["parameters"]),
-                   "value": float(b["value"])}
-            for name, b in result.best().items() if b is not None and b.get("value") is not None}
+    # Per model: a quarter model's power is one corner's, a full model's four, so the models
+    # are never ranked against each other.
+    best: dict = {}
+    for model in result.models:
+        for name, b in result.best(model).items():
+            best.setdefault(name, {})[model] = {"parameters": dict(b["parameters"]),
+                                                "value": float(b["value"])}
     skipped = [{"parameters": dict(d), "reason": str(reason)} for d, reason in result.skipped]
     data = {"scenario": result.scenario.to_dict(), "models": list(result.models),
             "varied": _varied_json(result.variations), "designs": designs,
@@ -306,8 +310,9 @@ def sweep_report(result, base: dict) -> tuple[dict, list]:
         lines += [f"    {_skip_text(s['parameters'], s['reason'])}" for s in skipped]
     lines.append("  best design per figure of merit:")
     width = max(map(len, best), default=0)
-    lines += [f"    {name:{width}s} {b['value']:.6g}{_unit(name)} ({b['model']}) at "
-              f"{_design_text(b['parameters'])}" for name, b in best.items()]
+    lines += [f"    {name:{width}s} {b['value']:.6g}{_unit(name)} ({model}) at "
+              f"{_design_text(b['parameters'])}" for name, by_model in best.items()
+              for model, b in by_model.items()]
     lines.append("  Pareto set (most harvested power, least Wk-weighted acceleration):")
     lines += [f"    {p['model']:8s} {p['figures']['harvested_power_w']:.6g} W, a_w "
               f"{p['figures']['weighted_acceleration_rms_m_per_s2']:.4g} m/s^2 at "
@@ -437,7 +442,7 @@ def optimize(ctx, model_name, variations, objectives, constraints, max_evaluatio
                           parameters=ctx.parameters, seed=seed, progress=bar.update, **extra)
     bar.close()
     data, lines = optimize_report(result, chosen, varied, goals, bounds, seed)
-    data["warnings"] = ctx.warn(getattr(result, "warnings", ()))
+    data["warnings"] = ctx.warn(result.warnings)
     ctx.finish(data, lines, lambda out: _write_optimize_files(out, result, varied, data))
 
 

@@ -59,7 +59,7 @@ from regensus.studies.specs import DriveSpec, MonteCarloSpec, RoadSpec
 from regensus.studies.workload import (WorkEstimate, check_drive_work, drive_work,
                                        drives_too_long, road_fft_points, three_digits)
 
-__all__ = ["check_linear_transmission", 
+__all__ = ["check_linear_transmission",
     "DEFAULT_CYCLE_STEP_S",
     "DEFAULT_STEP_S",
     "ROAD_MARGIN_M",
@@ -88,7 +88,7 @@ ROAD_MARGIN_M = 1.0
 _DEFAULT_SAMPLES_PER_ROAD_PERIOD = 10
 
 
-def check_linear_transmission(parameters: ParameterSet) -> ParameterSet:
+def check_linear_transmission(parameters: ParameterSet, where: str = "the studies") -> ParameterSet:
     """Refuse a clutch transmission in a study of the linear model.
 
     The studies compute the paper's linear RSA (its inerter always engaged); a one-way clutch
@@ -98,6 +98,8 @@ def check_linear_transmission(parameters: ParameterSet) -> ParameterSet:
     ----------
     parameters : ParameterSet
         Vehicle and harvester.
+    where : str, optional
+        What refuses it, in the message (``"'regensus road'"``); default ``"the studies"``.
 
     Returns
     -------
@@ -111,9 +113,10 @@ def check_linear_transmission(parameters: ParameterSet) -> ParameterSet:
     """
     word = parameters.harvester.transmission
     if word != "linear":
-        raise checks.invalid("harvester.transmission", word, "must be linear in the studies: "
-                             "they compute the paper's linear RSA only so far (the clutch RSAs "
-                             "are simulated by regensus.simulate_hybrid)", ParameterError)
+        raise checks.invalid("harvester.transmission", word, f"must be linear in {where} (only "
+                             "the paper's linear RSA is computed there so far; the clutch RSAs "
+                             "are simulated by the Python API, regensus.simulate_hybrid)",
+                             ParameterError)
     return parameters
 
 

@@ -28,11 +28,11 @@ from scipy import stats
 
 from regensus import checks
 from regensus.limits import largest_fitting
-from regensus.studies.executor import LocalExecutor, active_executor, default_workers
+from regensus.studies.executor import LocalExecutor, active_executor
 from regensus.studies.pieces import active_store
 
 __all__ = ["ConfidenceInterval", "confidence_interval", "realization_seeds", "check_realizations",
-           "check_confidence", "check_seed", "run_realizations", "default_workers",
+           "check_confidence", "check_seed", "run_realizations",
            "realizations_to_separate", "separation_warnings", "SAME_POWER_RTOL",
            "SEPARATION_POWER"]
 
